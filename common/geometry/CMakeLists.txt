@@ -1,0 +1,1 @@
+cohelm_library(cohelm_geometry SOURCES path.cpp camera.cpp)

@@ -1,0 +1,40 @@
+#include "common/geometry/camera.hpp"
+
+#include <cmath>
+
+namespace cohelm::geometry {
+
+CameraModel CameraModel::from_fov(int width_px, int height_px, double hfov_rad, Vec2 offset_body_m) {
+  CameraModel c;
+  c.width_px = width_px;
+  c.height_px = height_px;
+  c.fx_px = 0.5 * width_px / std::tan(0.5 * hfov_rad);
+  c.fy_px = c.fx_px;
+  // Pixel centres are at integer coordinates, so the image centre is (w-1)/2.
+  c.cx_px = 0.5 * (width_px - 1);
+  c.cy_px = 0.5 * (height_px - 1);
+  c.offset_body_m = offset_body_m;
+  return c;
+}
+
+Pixel project_body(const CameraModel& cam, Vec2 p_body, double h_m) {
+  const Vec2 d = p_body - cam.offset_body_m;
+  // Looking up: image right is the vehicle's left, image down is backward.
+  return {cam.cx_px + cam.fx_px * d.y / h_m, cam.cy_px - cam.fy_px * d.x / h_m};
+}
+
+Vec2 unproject_body(const CameraModel& cam, Pixel px, double h_m) {
+  const double xi = -(px.v - cam.cy_px) * h_m / cam.fy_px;
+  const double eta = (px.u - cam.cx_px) * h_m / cam.fx_px;
+  return cam.offset_body_m + Vec2{xi, eta};
+}
+
+Pixel project_world(const CameraModel& cam, const Pose2& q, Vec2 p_world, double h_m) {
+  return project_body(cam, world_to_body(q, p_world), h_m);
+}
+
+Vec2 unproject_world(const CameraModel& cam, const Pose2& q, Pixel px, double h_m) {
+  return body_to_world(q, unproject_body(cam, px, h_m));
+}
+
+}  // namespace cohelm::geometry

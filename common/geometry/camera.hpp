@@ -1,0 +1,40 @@
+// The pinhole model of the upward-looking camera (frames.hpp). Value type.
+#pragma once
+
+#include "common/geometry/se2.hpp"
+
+namespace cohelm::geometry {
+
+/// Intrinsics in pixels and the camera's position on the vehicle.
+struct CameraModel {
+  int width_px{640};
+  int height_px{480};
+  double fx_px{0.0};
+  double fy_px{0.0};
+  double cx_px{0.0};
+  double cy_px{0.0};
+  /// Optical centre in the body frame (xi forward, eta left), m. The vehicle's
+  /// reference point for path following is the point of the surface straight above it.
+  Vec2 offset_body_m{};
+
+  /// A camera with square pixels whose horizontal field of view is hfov_rad.
+  static CameraModel from_fov(int width_px, int height_px, double hfov_rad, Vec2 offset_body_m = {});
+};
+
+/// Pixel coordinates (u right, v down), px.
+struct Pixel {
+  double u{0.0};
+  double v{0.0};
+};
+
+/// Body-frame surface point (relative to the vehicle origin) -> pixel, for a camera at
+/// distance h_m (> 0) below the surface.
+Pixel project_body(const CameraModel& cam, Vec2 p_body, double h_m);
+/// Pixel -> body-frame surface point.
+Vec2 unproject_body(const CameraModel& cam, Pixel px, double h_m);
+/// World surface point -> pixel for a vehicle at pose q.
+Pixel project_world(const CameraModel& cam, const Pose2& q, Vec2 p_world, double h_m);
+/// Pixel -> world surface point.
+Vec2 unproject_world(const CameraModel& cam, const Pose2& q, Pixel px, double h_m);
+
+}  // namespace cohelm::geometry

@@ -1,0 +1,81 @@
+// A directed planar path built from line and arc segments, continuous in position and
+// heading by construction, with the closest-point query that gives the ground truth
+// (s, curvature, e1, e2, e3) in the convention of frames.hpp. Immutable after
+// construction; const methods are thread-safe.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/geometry/se2.hpp"
+
+namespace cohelm::geometry {
+
+/// One segment: a line (curvature 0) or a circular arc of signed curvature
+/// (1/m, > 0 turns left). Length is arc length, m, > 0.
+struct SegmentSpec {
+  double length_m{0.0};
+  double curvature_1_m{0.0};
+};
+
+/// A segment with its start pose resolved along the chain.
+struct Segment {
+  Pose2 start;            ///< start point and heading
+  double s0_m{0.0};       ///< arc length at the start
+  double length_m{0.0};   ///< arc length, m
+  double curvature_1_m{0.0};
+
+  /// Pose on the segment at local arc length t in [0, length].
+  Pose2 pose_at(double t) const;
+};
+
+/// Result of projecting a point onto the path.
+struct Projection {
+  double s_m{0.0};             ///< arc length of the closest point
+  Pose2 ref;                   ///< the closest point with the path heading there
+  double curvature_1_m{0.0};   ///< curvature at the closest point
+  double distance_m{0.0};      ///< |point - closest point|
+  std::size_t segment{0};      ///< index of the segment holding the closest point
+};
+
+class Path {
+ public:
+  Path() = default;
+  /// Chains segments from a start pose. Throws std::invalid_argument when a length is
+  /// not positive or not finite, or a curvature is not finite.
+  Path(const Pose2& start, const std::vector<SegmentSpec>& specs);
+
+  double length() const { return length_; }
+  const std::vector<Segment>& segments() const { return segments_; }
+  bool empty() const { return segments_.empty(); }
+
+  /// Pose on the path at arc length s (clamped to [0, length]).
+  Pose2 pose_at(double s) const;
+  /// Curvature at arc length s (clamped); at a joint, the curvature of the segment that starts there.
+  double curvature_at(double s) const;
+  /// Index of the segment holding arc length s.
+  std::size_t segment_at(double s) const;
+
+  /// Global closest point of the path to p. When two parts of the path are almost
+  /// equally close (within tie_m), the one nearer in s to s_hint wins, if a hint is given.
+  Projection project(Vec2 p, std::optional<double> s_hint = std::nullopt, double tie_m = 0.05) const;
+
+  /// Closest point restricted to arc lengths in [s_lo, s_hi].
+  Projection project_window(Vec2 p, double s_lo, double s_hi) const;
+
+ private:
+  std::vector<Segment> segments_;
+  double length_{0.0};
+};
+
+/// Ground-truth errors of pose q to the path at its closest point (e1 ~ 0 unless the
+/// closest point is an end of the path).
+struct PathError {
+  Projection proj;
+  TrackingError err;
+};
+PathError path_error(const Path& path, const Pose2& q, std::optional<double> s_hint = std::nullopt);
+
+}  // namespace cohelm::geometry

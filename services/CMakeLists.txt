@@ -1,0 +1,5 @@
+foreach(svc vehicle_io vision control haptic_console recorder trial)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${svc}/CMakeLists.txt)
+    add_subdirectory(${svc})
+  endif()
+endforeach()

@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "common/geometry/camera.hpp"
+#include "common/geometry/path.hpp"
+
+using namespace cohelm::geometry;
+
+TEST(Geometry, WrapPi) {
+  EXPECT_NEAR(wrap_pi(3.0 * kPi), -kPi, 1e-12);
+  EXPECT_NEAR(wrap_pi(-0.5 * kPi), -0.5 * kPi, 1e-12);
+  EXPECT_NEAR(wrap_pi(2.0 * kPi + 0.1), 0.1, 1e-12);
+}
+
+TEST(Geometry, ErrorSignsOnAStraightPath) {
+  // Path along +x from the origin. A vehicle below it (y < 0), heading +x, has the path
+  // to its left: e2 > 0. A vehicle heading slightly right (theta < 0) must turn left: e3 > 0.
+  Path path({0, 0, 0}, {{10.0, 0.0}});
+  PathError pe = path_error(path, {3.0, -0.2, -0.1});
+  EXPECT_NEAR(pe.proj.s_m, 3.0, 1e-12);
+  EXPECT_NEAR(pe.err.e2, 0.2 * std::cos(0.1), 1e-12);
+  EXPECT_NEAR(pe.err.e1, -0.2 * std::sin(0.1), 1e-12);
+  EXPECT_NEAR(pe.err.e3, 0.1, 1e-12);
+}
+
+TEST(Geometry, ArcChainingAndCurvatureSign) {
+  // A left quarter circle of radius 1 from the origin heading +x ends at (1, 1) heading +y.
+  Path path({0, 0, 0}, {{0.5 * kPi, 1.0}, {2.0, 0.0}});
+  Pose2 end_arc = path.pose_at(0.5 * kPi);
+  EXPECT_NEAR(end_arc.x, 1.0, 1e-12);
+  EXPECT_NEAR(end_arc.y, 1.0, 1e-12);
+  EXPECT_NEAR(end_arc.theta, 0.5 * kPi, 1e-12);
+  Pose2 end = path.pose_at(path.length());
+  EXPECT_NEAR(end.x, 1.0, 1e-12);
+  EXPECT_NEAR(end.y, 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(path.curvature_at(0.1), 1.0);
+  EXPECT_DOUBLE_EQ(path.curvature_at(2.0), 0.0);
+}
+
+TEST(Geometry, ProjectionMatchesBruteForce) {
+  Path path({0.5, 0.3, 0.2}, {{1.5, 0.0}, {1.2, 1.3}, {0.8, 0.0}, {2.0, -0.9}, {1.0, 0.0}});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-1.0, 4.0), uy(-1.0, 4.0);
+  for (int i = 0; i < 500; ++i) {
+    Vec2 p{ux(rng), uy(rng)};
+    Projection pr = path.project(p);
+    double best = 1e9;
+    for (double s = 0; s <= path.length(); s += 1e-4) best = std::min(best, norm(p - path.pose_at(s).position()));
+    ASSERT_NEAR(pr.distance_m, best, 1e-6) << "point " << p.x << "," << p.y;
+    // At an interior closest point the offset is perpendicular to the tangent: e1 = 0.
+    if (pr.s_m > 1e-6 && pr.s_m < path.length() - 1e-6) {
+      Vec2 t{std::cos(pr.ref.theta), std::sin(pr.ref.theta)};
+      EXPECT_NEAR(dot(p - pr.ref.position(), t), 0.0, 1e-6);
+    }
+  }
+}
+
+TEST(Geometry, HintPrefersContinuityBetweenEquallyCloseLegs) {
+  // A U: out along +x, half circle left, back along -x, 1 m apart. The midpoint between
+  // the two legs is equally close to both.
+  Path path({0, 0, 0}, {{3.0, 0.0}, {kPi * 0.5, 2.0}, {3.0, 0.0}});
+  Vec2 mid{1.5, 0.5};
+  EXPECT_LT(path.project(mid, 1.5).s_m, 3.0);
+  EXPECT_GT(path.project(mid, 6.0).s_m, 3.0 + kPi * 0.5);
+}
+
+TEST(Geometry, CameraLooksUpSoLeftIsImageRight) {
+  CameraModel cam = CameraModel::from_fov(640, 480, 90.0 * kPi / 180.0);
+  const double h = 1.0;
+  Pixel left = project_body(cam, {0.0, 0.3}, h);
+  EXPECT_GT(left.u, cam.cx_px);  // vehicle's left is the image's right
+  EXPECT_NEAR(left.v, cam.cy_px, 1e-9);
+  Pixel fwd = project_body(cam, {0.3, 0.0}, h);
+  EXPECT_LT(fwd.v, cam.cy_px);  // forward is the image's top
+  // Round trip in the world for a rotated vehicle.
+  Pose2 q{1.0, 2.0, 0.7};
+  Vec2 w{1.4, 1.9};
+  Vec2 back = unproject_world(cam, q, project_world(cam, q, w, h), h);
+  EXPECT_NEAR(back.x, w.x, 1e-12);
+  EXPECT_NEAR(back.y, w.y, 1e-12);
+  // The image is the top-down map mirrored: the orientation of a triangle flips.
+  Vec2 a{0, 0}, b{0.2, 0}, c{0, 0.2};
+  Pixel pa = project_world(cam, q, q.position() + a, h), pb = project_world(cam, q, q.position() + b, h),
+        pc = project_world(cam, q, q.position() + c, h);
+  double map_orient = cross(b - a, c - a);  // > 0 in the map (x right, y up)
+  // In the image (u right, v down) a triangle with the map's orientation would have a
+  // negative pixel cross product; the mirror makes it positive.
+  double img_orient = (pb.u - pa.u) * (pc.v - pa.v) - (pb.v - pa.v) * (pc.u - pa.u);
+  EXPECT_GT(map_orient, 0.0);
+  EXPECT_GT(img_orient, 0.0);
+}
