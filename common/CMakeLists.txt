@@ -1,1 +1,6 @@
 add_subdirectory(geometry)
+foreach(lib scenario dds config runtime)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
+    add_subdirectory(${lib})
+  endif()
+endforeach()

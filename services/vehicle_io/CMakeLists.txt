@@ -1,0 +1,5 @@
+foreach(part sim render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/${part}/CMakeLists.txt)
+    add_subdirectory(core/${part})
+  endif()
+endforeach()
