@@ -1,5 +1,5 @@
 add_subdirectory(geometry)
-foreach(lib scenario dds config runtime)
+foreach(lib config dds runtime scenario)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
     add_subdirectory(${lib})
   endif()

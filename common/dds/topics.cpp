@@ -1,0 +1,51 @@
+#include "common/dds/topics.hpp"
+
+#include <array>
+
+#include "common/config/config.hpp"
+
+namespace cohelm::dds::topics {
+namespace {
+
+constexpr std::array<Info, 10> kAll{{
+    {kCameraImage, "cohelm::camera::CameraImage", Profile::Sensor},
+    {kVehicleState, "cohelm::vehicle::VehicleState", Profile::Sensor},
+    {kVisionPath, "cohelm::perception::PathObservation", Profile::Command},
+    {kOperatorInput, "cohelm::input::OperatorInput", Profile::Command},
+    {kControlCommand, "cohelm::control::VelocityCommand", Profile::Command},
+    {kControlGuidance, "cohelm::control::HapticGuidance", Profile::Command},
+    {kControlStatus, "cohelm::control::ControlStatus", Profile::Sensor},
+    {kSimTruth, "cohelm::sim::SimTruth", Profile::Sensor},
+    {kMissionPath, "cohelm::mission::PathMap", Profile::Latched},
+    {kTrialEvent, "cohelm::mission::TrialEvent", Profile::Latched},
+}};
+
+}  // namespace
+
+const Info* all(std::size_t& count) {
+  count = kAll.size();
+  return kAll.data();
+}
+
+const Info* find(std::string_view name) {
+  for (const Info& i : kAll) {
+    if (i.name == name) return &i;
+  }
+  return nullptr;
+}
+
+void describe(config::Binder& b, Names& n) {
+  const char* doc = "DDS topic name";
+  b.text("topics.camera_image", n.camera_image, doc);
+  b.text("topics.vehicle_state", n.vehicle_state, doc);
+  b.text("topics.vision_path", n.vision_path, doc);
+  b.text("topics.operator_input", n.operator_input, doc);
+  b.text("topics.control_command", n.control_command, doc);
+  b.text("topics.control_guidance", n.control_guidance, doc);
+  b.text("topics.control_status", n.control_status, doc);
+  b.text("topics.sim_truth", n.sim_truth, doc);
+  b.text("topics.mission_path", n.mission_path, doc);
+  b.text("topics.trial_event", n.trial_event, doc);
+}
+
+}  // namespace cohelm::dds::topics

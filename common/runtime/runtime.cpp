@@ -1,0 +1,174 @@
+#include "common/runtime/runtime.hpp"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+namespace cohelm::runtime {
+
+int64_t mono_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+double mono_s() { return static_cast<double>(mono_ns()) * 1e-9; }
+
+Context::Context(std::string name, dds_domainid_t domain, std::shared_ptr<spdlog::logger> log)
+    : name_(std::move(name)), log_(std::move(log)), pp_(domain), stop_gc_(pp_) {}
+
+void Context::request_stop() {
+  stop_.store(true, std::memory_order_release);
+  stop_gc_.trigger();
+}
+
+void Context::ready() {
+  if (ready_logged_) return;
+  ready_logged_ = true;
+  log_->info("ready (domain {})", pp_.domain());
+  log_->flush();
+}
+
+RateLoop::RateLoop(double rate_hz)
+    : period_s_(1.0 / rate_hz),
+      period_ns_(static_cast<int64_t>(1e9 / rate_hz)),
+      next_ns_(mono_ns() + period_ns_),
+      cycle_start_ns_(mono_ns()) {}
+
+bool RateLoop::next(const Context& ctx) {
+  const int64_t end = mono_ns();
+  const double work_ms = static_cast<double>(end - cycle_start_ns_) * 1e-6;
+  ++stats_.cycles;
+  stats_.work_max_ms = std::max(stats_.work_max_ms, work_ms);
+  stats_.work_mean_ms += (work_ms - stats_.work_mean_ms) / static_cast<double>(stats_.cycles);
+  if (work_ms > period_s_ * 1e3) ++stats_.overruns;
+  if (end > next_ns_) {
+    // Overran: start the next period now instead of running several cycles back to back.
+    next_ns_ = end;
+  }
+  timespec ts{static_cast<time_t>(next_ns_ / 1000000000LL), static_cast<long>(next_ns_ % 1000000000LL)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+  const int64_t woke = mono_ns();
+  stats_.late_max_ms = std::max(stats_.late_max_ms, static_cast<double>(woke - next_ns_) * 1e-6);
+  next_ns_ += period_ns_;
+  cycle_start_ns_ = woke;
+  return !ctx.stopping();
+}
+
+std::string default_config_path(const std::string& service) {
+  namespace fs = std::filesystem;
+  const std::string file = service + ".yaml";
+  std::vector<fs::path> dirs;
+  if (const char* d = std::getenv("COHELM_CONFIG_DIR")) dirs.emplace_back(d);
+  if (const char* d = std::getenv("COHELM_SOURCE_DIR")) dirs.emplace_back(fs::path(d) / "deploy" / "config");
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path() / ".." / ".." / "deploy" / "config");
+  for (const fs::path& d : dirs) {
+    if (fs::exists(d / file, ec)) return (d / file).lexically_normal().string();
+  }
+  return {};
+}
+
+namespace detail {
+
+int run_common(int argc, char** argv, const std::string& name, const ExtraOptions& extra,
+               const std::function<config::Binder*(void)>& binder_for_print,
+               const std::function<void(const CommonOptions&)>& load, const std::function<int(Context&)>& body) {
+  CLI::App app{"cohelm " + name};
+  CommonOptions o;
+  app.add_option("--config", o.config_path, "YAML config file (default: deploy/config/" + name + ".yaml)");
+  app.add_option("--set", o.sets, "override one key: --set key=value (repeatable)");
+  app.add_option("--domain", o.domain, "DDS domain id (default: $COHELM_DOMAIN, else Cyclone's default)");
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, critical, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_flag("--print-config", o.print_config, "print every config key with default, range and unit, then exit");
+  if (extra) extra(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : config::kExitConfigError;
+  }
+  if (o.print_config) {
+    std::cout << config::documented_yaml(*binder_for_print(), name + " configuration");
+    return 0;
+  }
+
+  auto log = spdlog::stdout_color_mt(name);
+  log->set_pattern("%H:%M:%S.%e [%n] [%^%l%$] %v");
+  log->set_level(spdlog::level::from_str(o.log_level));
+  log->flush_on(spdlog::level::info);
+
+  if (o.config_path.empty()) o.config_path = default_config_path(name);
+  try {
+    load(o);
+  } catch (const config::ConfigError& e) {
+    log->error("configuration rejected: {}", e.what());
+    std::cerr << name << ": configuration rejected: " << e.what() << std::endl;
+    return config::kExitConfigError;
+  }
+  if (!o.config_path.empty()) log->info("config {}", o.config_path);
+
+  // Block the stop signals in every thread (DDS starts its own) and take them on one thread
+  // with sigwait, so that shutdown can call into DDS safely.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+
+  std::unique_ptr<Context> ctx;
+  try {
+    ctx = std::make_unique<Context>(name, dds::resolve_domain(o.domain), log);
+  } catch (const std::exception& e) {
+    log->critical("set-up failed: {}", e.what());
+    return 1;
+  }
+
+  std::atomic<bool> done{false};
+  std::thread sig([&] {
+    int s = 0;
+    // SIGUSR2 is the private wake-up used when the body returns on its own.
+    sigset_t w = set;
+    sigaddset(&w, SIGUSR2);
+    pthread_sigmask(SIG_BLOCK, &w, nullptr);
+    sigwait(&w, &s);
+    if (!done.load()) {
+      log->info("{} received, stopping", s == SIGINT ? "SIGINT" : (s == SIGTERM ? "SIGTERM" : "stop"));
+      ctx->request_stop();
+    }
+  });
+  sigset_t usr2;
+  sigemptyset(&usr2);
+  sigaddset(&usr2, SIGUSR2);
+  pthread_sigmask(SIG_BLOCK, &usr2, nullptr);
+
+  int rc = 0;
+  try {
+    rc = body(*ctx);
+  } catch (const config::ConfigError& e) {
+    log->error("configuration rejected: {}", e.what());
+    rc = config::kExitConfigError;
+  } catch (const std::exception& e) {
+    log->critical("stopped by an error: {}", e.what());
+    rc = 1;
+  }
+  done.store(true);
+  pthread_kill(sig.native_handle(), SIGUSR2);
+  sig.join();
+  log->info("stopped (exit {})", rc);
+  log->flush();
+  ctx.reset();
+  spdlog::drop(name);
+  return rc;
+}
+
+}  // namespace detail
+}  // namespace cohelm::runtime

@@ -1,0 +1,133 @@
+// The service `main` helper: command line (CLI11: --config, --set, --domain,
+// --log-level, --print-config), logging (spdlog, named after the service), clean shutdown
+// on SIGINT/SIGTERM (exit 0), the DDS participant and a guard condition that wakes the
+// service's waitsets on shutdown, and the one `ready` log line the integration harness
+// waits for. Exit status: 0 clean stop, 2 rejected configuration, 1 any other set-up error.
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/config/config.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/waitset.hpp"
+
+namespace cohelm::runtime {
+
+/// What a running service gets. Owned by service_main; valid for the run callback's duration.
+class Context {
+ public:
+  Context(std::string name, dds_domainid_t domain, std::shared_ptr<spdlog::logger> log);
+
+  const std::string& name() const { return name_; }
+  spdlog::logger& log() { return *log_; }
+  std::shared_ptr<spdlog::logger> logger() { return log_; }
+  const dds::Participant& participant() const { return pp_; }
+  dds_domainid_t domain() const { return pp_.domain(); }
+
+  /// True once SIGINT/SIGTERM arrived (or request_stop was called). Thread-safe.
+  bool stopping() const { return stop_.load(std::memory_order_acquire); }
+  void request_stop();
+  /// Triggered on shutdown: attach it to every WaitSet the service blocks on.
+  dds_entity_t stop_condition() const { return stop_gc_.handle(); }
+  /// Logs the single "ready" line. Call once readers and writers exist.
+  void ready();
+
+ private:
+  std::string name_;
+  std::shared_ptr<spdlog::logger> log_;
+  dds::Participant pp_;
+  dds::GuardCondition stop_gc_;
+  std::atomic<bool> stop_{false};
+  bool ready_logged_{false};
+};
+
+/// Cycle-time statistics of a loop: work time per cycle and lateness of wake-ups.
+struct CycleStats {
+  uint64_t cycles{0};
+  uint64_t overruns{0};        ///< cycles whose work took longer than the period
+  double work_max_ms{0.0};     ///< longest work time since the last reset_window()
+  double work_mean_ms{0.0};    ///< mean work time since start
+  double late_max_ms{0.0};     ///< largest wake-up lateness since the last reset_window()
+  void reset_window() { work_max_ms = late_max_ms = 0.0; }
+};
+
+/// A fixed-rate loop on CLOCK_MONOTONIC with absolute deadlines (no drift). Not thread-safe.
+class RateLoop {
+ public:
+  explicit RateLoop(double rate_hz);
+  /// Marks the end of this cycle's work, sleeps until the next period and returns
+  /// false when the service is stopping. After an overrun it re-phases rather than bursting.
+  bool next(const Context& ctx);
+  double period_s() const { return period_s_; }
+  const CycleStats& stats() const { return stats_; }
+  CycleStats& stats() { return stats_; }
+
+ private:
+  double period_s_;
+  int64_t period_ns_;
+  int64_t next_ns_;
+  int64_t cycle_start_ns_;
+  CycleStats stats_;
+};
+
+/// Seconds of CLOCK_MONOTONIC.
+double mono_s();
+int64_t mono_ns();
+
+/// The options every service shares, parsed by service_main.
+struct CommonOptions {
+  std::string config_path;
+  std::vector<std::string> sets;
+  std::optional<int> domain;
+  std::string log_level{"info"};
+  bool print_config{false};
+};
+
+/// Locates deploy/config/<service>.yaml: $COHELM_CONFIG_DIR, $COHELM_SOURCE_DIR/deploy/config,
+/// then relative to the executable (build/bin/../../deploy/config). Empty when not found.
+std::string default_config_path(const std::string& service);
+
+using ExtraOptions = std::function<void(CLI::App&)>;
+
+/// Runs a service: parses the command line, loads and validates the Config (exit 2 with a
+/// message naming the file and key on failure), sets up logging, signals and DDS, then
+/// calls run(ctx, cfg). Returns the process exit status.
+template <class Config>
+int service_main(int argc, char** argv, const std::string& name, void (*describe)(config::Binder&, Config&),
+                 const std::function<int(Context&, const Config&)>& run, const ExtraOptions& extra = {});
+
+// Implementation details shared by all instantiations.
+namespace detail {
+int run_common(int argc, char** argv, const std::string& name, const ExtraOptions& extra,
+               const std::function<config::Binder*(void)>& binder_for_print,
+               const std::function<void(const CommonOptions&)>& load,
+               const std::function<int(Context&)>& body);
+}
+
+template <class Config>
+int service_main(int argc, char** argv, const std::string& name, void (*describe)(config::Binder&, Config&),
+                 const std::function<int(Context&, const Config&)>& run, const ExtraOptions& extra) {
+  Config cfg{};
+  Config defaults{};
+  config::Binder print_binder;
+  return detail::run_common(
+      argc, argv, name, extra,
+      [&]() {
+        describe(print_binder, defaults);
+        return &print_binder;
+      },
+      [&](const CommonOptions& o) { cfg = config::load<Config>(o.config_path, o.sets, describe); },
+      [&](Context& ctx) { return run(ctx, cfg); });
+}
+
+}  // namespace cohelm::runtime

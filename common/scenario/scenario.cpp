@@ -1,0 +1,96 @@
+#include "common/scenario/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <system_error>
+
+namespace cohelm::scenario {
+
+ScenarioError::ScenarioError(const std::string& file, const std::string& key, const std::string& problem)
+    : std::runtime_error(file + ": " + (key.empty() ? std::string() : key + ": ") + problem), file_(file), key_(key) {}
+
+bool Scenario::in_gap(double s_m) const {
+  for (const Gap& g : gaps) {
+    if (s_m >= g.s_start_m && s_m < g.s_end_m) return true;
+  }
+  return false;
+}
+
+Truth Scenario::truth(const geometry::Pose2& q, std::optional<double> s_hint) const {
+  const geometry::PathError pe = geometry::path_error(path, q, s_hint);
+  return {pe.proj.s_m,          pe.err.e1,           pe.err.e2,          pe.err.e3, pe.proj.curvature_1_m,
+          in_gap(pe.proj.s_m), pe.proj.segment, pe.proj.ref};
+}
+
+const Tag* Scenario::find_tag(int id) const {
+  for (const Tag& t : tags) {
+    if (t.id == id) return &t;
+  }
+  return nullptr;
+}
+
+std::optional<TagFamilyLayout> tag_family_layout(const std::string& family) {
+  // The classic families: a white ring one cell wide around a black ring, code inside.
+  if (family == "tag36h11") return TagFamilyLayout{8, 10, 587};
+  if (family == "tag25h9") return TagFamilyLayout{7, 9, 35};
+  if (family == "tag16h5") return TagFamilyLayout{6, 8, 30};
+  return std::nullopt;
+}
+
+double tag_printed_size_m(const TagFamilyLayout& layout, double size_m) {
+  return size_m * layout.total_width / layout.width_at_border;
+}
+
+std::array<geometry::Vec2, 4> tag_corners_world(const Tag& tag) {
+  // Seen from below, the bitmap's columns run to the viewer's right = the left of a vehicle
+  // heading along yaw, and its rows run down the image = backward (frames.hpp).
+  const double a = 0.5 * tag.size_m;
+  const geometry::Vec2 fwd{std::cos(tag.yaw_rad), std::sin(tag.yaw_rad)};
+  const geometry::Vec2 left{-fwd.y, fwd.x};
+  const geometry::Vec2 c = tag.center;
+  return {c - a * left - a * fwd, c + a * left - a * fwd, c + a * left + a * fwd, c - a * left + a * fwd};
+}
+
+Scenario load_scenario(const std::string& yaml_path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(yaml_path);
+  } catch (const YAML::BadFile&) {
+    throw ScenarioError(yaml_path, "", "cannot open the file");
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(yaml_path, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  return parse_scenario(root, yaml_path);
+}
+
+std::string find_scenario(const std::string& name_or_path) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> names{name_or_path};
+  if (!fs::path(name_or_path).has_extension()) names.insert(names.begin(), fs::path(name_or_path + ".yaml"));
+
+  std::vector<fs::path> bases{fs::path()};
+  if (!fs::path(name_or_path).is_absolute()) {
+    if (const char* src = std::getenv("COHELM_SOURCE_DIR"); src != nullptr && *src != '\0') {
+      bases.push_back(fs::path(src) / "deploy" / "scenarios");
+    }
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) bases.push_back(exe.parent_path() / ".." / ".." / "deploy" / "scenarios");
+  }
+
+  std::string searched;
+  for (const fs::path& base : bases) {
+    for (const fs::path& n : names) {
+      const fs::path cand = (base / n).lexically_normal();
+      std::error_code ec;
+      if (fs::is_regular_file(cand, ec)) return cand.string();
+      searched += (searched.empty() ? "" : ", ") + cand.string();
+    }
+  }
+  throw ScenarioError(name_or_path, "", "no such scenario (searched: " + searched + ")");
+}
+
+}  // namespace cohelm::scenario
