@@ -1,0 +1,55 @@
+// The control core: one step() per control cycle (20 ms) turns the latest operator
+// input, path observation and vehicle state into the velocity command, the haptic
+// guidance and the status. It owns the mode, the assistance hand-over (blend weight)
+// and the dead man. Deterministic: time comes in as an argument, no clocks, no I/O.
+//
+// A node only has to: check each received sample with check_*() (drop and count the
+// rejected ones), keep the latest accepted sample of each topic, call step() once per
+// cycle with them and the current time, and publish the three outputs.
+//
+// Thread-compatible: one instance per thread, no shared state.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "services/control/core/control_params.hpp"
+#include "services/control/core/control_types.hpp"
+#include "services/control/core/path_following_law.hpp"
+
+namespace cohelm::control {
+
+/// Rejects non-finite and out-of-range fields (ranges from ControlParams). step() also
+/// ignores samples that fail these checks, so its outputs are finite whatever it gets.
+InputCheck check_operator(const OperatorSample& s, const ControlParams& p);
+InputCheck check_path(const PathSample& s, const ControlParams& p);
+
+/// Quintic smoothstep 6x^5 - 15x^4 + 10x^3 on [0, 1] (clamped): C2, zero first and second
+/// derivative at both ends. The blend weight is blend_profile(sigma), sigma ramping linearly.
+double blend_profile(double sigma);
+
+class ControlCore {
+ public:
+  /// Throws std::invalid_argument when validate_params(params) is not empty.
+  explicit ControlCore(const ControlParams& params);
+
+  /// One control cycle at time now_ns (the clock of the inputs' stamps). Time going
+  /// backwards counts as a zero step. All outputs are finite.
+  ControlOutputs step(const ControlInputs& in, std::int64_t now_ns);
+
+  Mode mode() const { return mode_; }
+  const ControlParams& params() const { return params_; }
+
+ private:
+  bool fresh(std::int64_t stamp_ns, std::int64_t now_ns, double timeout_s) const;
+
+  ControlParams params_;
+  Mode mode_;
+  std::optional<std::int64_t> last_now_ns_;
+  double sigma_{0.0};                   // linear blend phase, 0..1
+  LawSource source_{LawSource::kNone};  // where beta and u come from while sigma > 0
+  LawOutput held_;                      // last live law output, used while kHeld
+  LawInput held_in_;                    // the errors it was evaluated on
+};
+
+}  // namespace cohelm::control

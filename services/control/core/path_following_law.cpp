@@ -1,0 +1,98 @@
+#include "services/control/core/path_following_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/geometry/frames.hpp"
+
+namespace cohelm::control {
+namespace {
+
+double clamp_e3(double e3_rad, const ControlParams& p) {
+  const double lim = 0.5 * geometry::kPi - p.e3_margin_rad;
+  return std::clamp(e3_rad, -lim, lim);
+}
+
+// Moves e2 toward the path until 1 + rho e2 / cos e3 >= curvature_margin; only a
+// vehicle on the inner side of a curve, near or past its centre, is affected.
+double clamp_e2(double e2_m, double e3_rad, double rho_1_m, const ControlParams& p) {
+  const double bound = -(1.0 - p.curvature_margin) * std::cos(e3_rad);  // rho e2 >= bound
+  if (rho_1_m * e2_m >= bound) return e2_m;
+  return bound / rho_1_m;
+}
+
+}  // namespace
+
+ErrorDynamics error_dynamics(double e2_m, double e3_rad, double rho_1_m, double speed_m_s, double beta_rad) {
+  const double c3 = std::cos(e3_rad);
+  const double t3 = std::tan(e3_rad);
+  const double cb = std::cos(beta_rad);
+  ErrorDynamics d;
+  d.f1_m_s = speed_m_s * (cb * t3 - std::sin(beta_rad));
+  d.f2_rad_s = rho_1_m * speed_m_s * cb / c3;
+  d.g1_m_rad = -e2_m * t3;
+  d.g2 = -(1.0 + rho_1_m * e2_m / c3);
+  return d;
+}
+
+double translation_direction(double e2_m, double speed_m_s, const ControlParams& p) {
+  const double sgn = speed_m_s < 0.0 ? -1.0 : 1.0;
+  return std::clamp(sgn * std::atan(p.alpha_1_m * e2_m), -p.beta_max_rad, p.beta_max_rad);
+}
+
+double reference_speed(double e2_m, double e3_rad, double speed_m_s, double beta_rad, double omega_rad_s,
+                       const ControlParams& p) {
+  return (speed_m_s * std::cos(beta_rad) - e2_m * omega_rad_s) / std::cos(clamp_e3(e3_rad, p));
+}
+
+double sontag_feedback(double a, double b, double c0) {
+  if (b == 0.0) return 0.0;
+  const double b2 = b * b;
+  if (!(b2 > 0.0)) {
+    // b^2 underflowed: the limit of the formula is -c0 b for a <= 0 and unbounded for a > 0.
+    return a > 0.0 ? -std::copysign(std::numeric_limits<double>::infinity(), b) : -c0 * b;
+  }
+  const double r = std::hypot(a, b2);  // sqrt(a^2 + b^4) without overflow
+  // For a < 0, a + r cancels; (a + r) / b^2 = b^2 / (r - a) is the same number.
+  const double q = a <= 0.0 ? b2 / (r - a) : (a + r) / b2;
+  return -(c0 + q) * b;
+}
+
+double lyapunov_value(double e2_m, double e3_rad, const ControlParams& p) {
+  return 0.5 * p.k2_1_m2 * e2_m * e2_m + 0.5 * p.k3_1_rad2 * e3_rad * e3_rad;
+}
+
+LawOutput path_following_law(const LawInput& in, const ControlParams& p) {
+  LawOutput out;
+  const double V = in.speed_m_s;
+  const double rho = in.rho_1_m;
+  out.v0 = lyapunov_value(in.e2_m, in.e3_rad, p);
+  // beta uses the true e2: clamping only changes the heading law, the translation
+  // still points at the path.
+  out.beta_rad = translation_direction(in.e2_m, V, p);
+  const double e3 = clamp_e3(in.e3_rad, p);
+  const double e2 = clamp_e2(in.e2_m, e3, rho, p);
+  out.e2_law_m = e2;
+  out.e3_law_rad = e3;
+  out.fallback = e3 != in.e3_rad || e2 != in.e2_m;
+
+  const ErrorDynamics d = error_dynamics(e2, e3, rho, V, out.beta_rad);
+  out.b = p.k2_1_m2 * e2 * d.g1_m_rad + p.k3_1_rad2 * e3 * d.g2;
+  if (p.curvature_feedforward) {
+    // u_ff makes e3' = 0 with no feedback; the drift left over, f + g u_ff, is zero at
+    // e = 0, so the origin is an equilibrium also on a curve.
+    const double denom = std::cos(e3) + rho * e2;  // >= curvature_margin cos e3 > 0 in D
+    out.u_ff_rad_s = rho * V * std::cos(out.beta_rad) / denom;
+    const double f1 = V * (std::cos(out.beta_rad) * std::sin(e3) / denom - std::sin(out.beta_rad));
+    out.a = p.k2_1_m2 * e2 * f1;  // the second component of f + g u_ff is 0
+  } else {
+    out.a = p.k2_1_m2 * e2 * d.f1_m_s + p.k3_1_rad2 * e3 * d.f2_rad_s;
+  }
+  out.u_unsat_rad_s = out.u_ff_rad_s + sontag_feedback(out.a, out.b, p.c0_1_s);
+  out.saturated = !(std::abs(out.u_unsat_rad_s) <= p.omega_max_rad_s);
+  out.u_rad_s = std::clamp(out.u_unsat_rad_s, -p.omega_max_rad_s, p.omega_max_rad_s);
+  return out;
+}
+
+}  // namespace cohelm::control
