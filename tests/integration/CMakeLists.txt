@@ -1,3 +1,8 @@
+add_library(cohelm_test_harness STATIC harness.cpp)
+cohelm_warnings(cohelm_test_harness)
+target_include_directories(cohelm_test_harness PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cohelm_test_harness PUBLIC Threads::Threads)
+
 foreach(area foundation control vehicle_io vision haptic_console trial)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})

@@ -1,0 +1,135 @@
+// Every IDL type published by `cohelm-topic pub` in one process arrives field for field
+// in `cohelm-topic echo --json` in another; and a late-joining reader of a latched topic
+// gets the last sample.
+#include <gtest/gtest.h>
+
+#include <type_traits>
+
+#include "common/dds/json.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/typed.hpp"
+#include "tests/integration/harness.hpp"
+
+using namespace cohelm;
+using cohelm::testing::bin;
+using cohelm::testing::Process;
+
+namespace {
+
+// Fills every field with a value distinct from its neighbours and from zero, so that a
+// field lost, swapped or truncated on the way shows up in the comparison.
+struct Filler {
+  int n{1};
+  template <class F>
+  void operator()(const char*, F& f) {
+    if constexpr (std::is_same_v<F, bool>) {
+      f = (n++ % 2) == 1;
+    } else if constexpr (dds::ReflectedEnum<F>) {
+      f = static_cast<F>(msgs::EnumInfo<F>::names.size() - 1);
+      ++n;
+    } else if constexpr (std::is_floating_point_v<F>) {
+      f = static_cast<F>(n++) + static_cast<F>(0.25);
+    } else if constexpr (std::is_integral_v<F>) {
+      f = static_cast<F>(n++);
+    } else if constexpr (std::is_array_v<F>) {
+      std::snprintf(f, std::extent_v<F>, "s%d", n++);
+    } else if constexpr (dds::DdsSequence<F>) {
+      using El = std::remove_pointer_t<decltype(f._buffer)>;
+      f._buffer = static_cast<El*>(dds_alloc(2 * sizeof(El)));
+      std::memset(static_cast<void*>(f._buffer), 0, 2 * sizeof(El));
+      f._length = f._maximum = 2;
+      f._release = true;
+      for (int i = 0; i < 2; ++i) (*this)("", f._buffer[i]);
+    } else {
+      msgs::Reflect<F>::fields(f, *this);
+    }
+  }
+};
+
+template <class T>
+nlohmann::ordered_json sample_json() {
+  dds::Owned<T> s;
+  Filler fill;
+  msgs::Reflect<T>::fields(s.get(), fill);
+  return dds::to_json(s.get());
+}
+
+nlohmann::ordered_json sample_for(std::string_view type_name) {
+  nlohmann::ordered_json out;
+#define COHELM_SAMPLE(T) \
+  if (msgs::Reflect<T>::type_name == type_name) out = sample_json<T>();
+  COHELM_FOR_EACH_TOPIC_TYPE(COHELM_SAMPLE)
+#undef COHELM_SAMPLE
+  return out;
+}
+
+}  // namespace
+
+TEST(TopicTool, EveryTypeArrivesFieldForField) {
+  std::size_t n = 0;
+  const dds::topics::Info* all = dds::topics::all(n);
+  ASSERT_EQ(n, 10u);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string topic(all[i].name);
+    SCOPED_TRACE(topic);
+    const nlohmann::ordered_json expected = sample_for(all[i].type_name);
+    ASSERT_FALSE(expected.is_null()) << "no reflected type " << all[i].type_name;
+    Process echo("echo " + topic, {bin("cohelm-topic"), "echo", topic, "--json", "--count", "1", "--timeout", "20"});
+    // Three identical samples: the sensor profile is best effort.
+    Process pub("pub " + topic, {bin("cohelm-topic"), "pub", topic, "--json", expected.dump(), "--count", "3",
+                                 "--rate", "20", "--wait-match", "10", "--linger", "1"});
+    auto rc = echo.wait_exit(std::chrono::seconds(25));
+    ASSERT_TRUE(rc.has_value()) << "echo did not finish";
+    EXPECT_EQ(*rc, 0);
+    EXPECT_EQ(pub.stop(), 0);
+    echo.stop();
+    nlohmann::ordered_json got;
+    for (const std::string& line : echo.lines()) {
+      if (!line.empty() && line[0] == '{') got = nlohmann::ordered_json::parse(line);
+    }
+    EXPECT_EQ(got, expected) << "sent " << expected.dump() << "\ngot  " << got.dump();
+  }
+}
+
+TEST(TopicTool, LateJoinerOfLatchedTopicGetsLastSample) {
+  nlohmann::ordered_json first = sample_for("cohelm::mission::PathMap");
+  nlohmann::ordered_json last = first;
+  first["name"] = "first";
+  last["name"] = "last";
+  // Two samples on a keep-last-1 transient-local topic, then the writer stays.
+  Process pub1("pub first", {bin("cohelm-topic"), "pub", "mission/path", "--json", first.dump(), "--wait-match", "0",
+                             "--linger", "0.2"});
+  ASSERT_EQ(pub1.wait_exit(std::chrono::seconds(10)).value_or(-1), 0);
+  Process pub("pub last", {bin("cohelm-topic"), "pub", "mission/path", "--json", last.dump(), "--wait-match", "0",
+                           "--linger", "30"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  auto [rc, out] = cohelm::testing::run("late echo", {bin("cohelm-topic"), "echo", "mission/path", "--json", "--count",
+                                                      "1", "--timeout", "10"});
+  EXPECT_EQ(rc, 0) << out;
+  nlohmann::ordered_json got;
+  std::stringstream ss(out);
+  for (std::string line; std::getline(ss, line);)
+    if (!line.empty() && line[0] == '{') got = nlohmann::ordered_json::parse(line);
+  EXPECT_EQ(got.value("name", ""), "last");
+  EXPECT_EQ(got, last);
+}
+
+TEST(TopicTool, BadJsonIsRejectedWithTheField) {
+  auto [rc, out] = cohelm::testing::run(
+      "pub bad", {bin("cohelm-topic"), "pub", "control/command", "--json", R"({"v_xi_m_s": "fast"})", "--wait-match", "0"});
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("v_xi_m_s"), std::string::npos) << out;
+  auto [rc2, out2] = cohelm::testing::run(
+      "pub unknown", {bin("cohelm-topic"), "pub", "control/command", "--json", R"({"speed": 1})", "--wait-match", "0"});
+  EXPECT_EQ(rc2, 2);
+  EXPECT_NE(out2.find("speed"), std::string::npos) << out2;
+}
+
+TEST(TopicTool, ListShowsTopicsOfOtherProcesses) {
+  Process pub("pub", {bin("cohelm-topic"), "pub", "vehicle/state", "--rate", "20", "--wait-match", "0"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  auto [rc, out] = cohelm::testing::run("list", {bin("cohelm-topic"), "list", "--duration", "2"});
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(out.find("vehicle/state"), std::string::npos) << out;
+  EXPECT_NE(out.find("cohelm::vehicle::VehicleState"), std::string::npos) << out;
+}
