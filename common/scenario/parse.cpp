@@ -20,11 +20,11 @@ using geometry::Pose2;
 using geometry::Vec2;
 
 // Tolerances of the checks, stated in deploy/scenarios/README.md.
-constexpr double kStartTolerance_m = 1e-3;       // explicit segment start vs the chain
-constexpr double kStartTolerance_deg = 0.1;      // explicit segment heading vs the chain
-constexpr double kJointSnap_m = 1e-3;            // a tag this close to a joint is "at" it
+constexpr double kStartTolerance_m = 1e-3;        // explicit segment start vs the chain
+constexpr double kStartTolerance_deg = 0.1;       // explicit segment heading vs the chain
+constexpr double kJointSnap_m = 1e-3;             // a tag this close to a joint is "at" it
 constexpr double kCurvatureTolerance_1_m = 5e-3;  // stated vs derived curvature_after
-constexpr double kPoolSample_m = 0.01;           // spacing of the path's inside-the-pool check
+constexpr double kPoolSample_m = 0.01;            // spacing of the path's inside-the-pool check
 
 double deg2rad(double d) { return d * kPi / 180.0; }
 double rad2deg(double r) { return r * 180.0 / kPi; }
@@ -36,7 +36,9 @@ std::string fmt(double v) {
   return os.str();
 }
 
-std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
 std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 // Reads typed values out of YAML nodes, failing with the file, the key path and the line.
@@ -54,7 +56,8 @@ class Reader {
   }
 
   // A map whose keys all come from `allowed`.
-  void expect_map(const YAML::Node& n, const std::string& path, std::initializer_list<const char*> allowed) const {
+  void expect_map(const YAML::Node& n, const std::string& path,
+                  std::initializer_list<const char*> allowed) const {
     if (!n.IsMap()) fail(path, "expected a mapping", n);
     for (const auto& kv : n) {
       const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
@@ -140,7 +143,8 @@ class Reader {
 
   Pose2 pose(const YAML::Node& n, const std::string& path) const {
     expect_map(n, path, {"x_m", "y_m", "heading_deg"});
-    return {number(n, path, "x_m"), number(n, path, "y_m"), geometry::wrap_pi(deg2rad(number(n, path, "heading_deg")))};
+    return {number(n, path, "x_m"), number(n, path, "y_m"),
+            geometry::wrap_pi(deg2rad(number(n, path, "heading_deg")))};
   }
 
   Bgr colour(const YAML::Node& n, const std::string& key) const {
@@ -207,8 +211,9 @@ void parse_path(const Reader& rd, const YAML::Node& root, Scenario& sc) {
       if (dpos > kStartTolerance_m || dhead > kStartTolerance_deg) {
         rd.fail(p + ".start",
                 "does not continue the previous segment, which ends at (" + fmt(at.x) + ", " + fmt(at.y) +
-                    ") heading " + fmt(rad2deg(at.theta)) + " deg (off by " + fmt(dpos) + " m, " + fmt(dhead) +
-                    " deg; tolerance " + fmt(kStartTolerance_m) + " m, " + fmt(kStartTolerance_deg) + " deg)",
+                    ") heading " + fmt(rad2deg(at.theta)) + " deg (off by " + fmt(dpos) + " m, " +
+                    fmt(dhead) + " deg; tolerance " + fmt(kStartTolerance_m) + " m, " +
+                    fmt(kStartTolerance_deg) + " deg)",
                 sn["start"]);
       }
     }
@@ -243,19 +248,20 @@ void parse_gaps(const Reader& rd, const YAML::Node& root, Scenario& sc) {
     Gap gap{rd.string(g, p, "label"), rd.number(g, p, "s_start_m"), rd.number(g, p, "s_end_m")};
     if (gap.label.empty()) rd.fail(join(p, "label"), "must not be empty", g);
     if (gap.s_start_m < 0.0 || gap.s_start_m >= sc.path.length()) {
-      rd.fail(join(p, "s_start_m"), fmt(gap.s_start_m) + " is outside the path [0, " + fmt(sc.path.length()) + ")",
-              g["s_start_m"]);
+      rd.fail(join(p, "s_start_m"),
+              fmt(gap.s_start_m) + " is outside the path [0, " + fmt(sc.path.length()) + ")", g["s_start_m"]);
     }
     if (gap.s_end_m <= gap.s_start_m) {
       rd.fail(join(p, "s_end_m"), "must be > s_start_m (" + fmt(gap.s_start_m) + ")", g["s_end_m"]);
     }
     if (gap.s_end_m > sc.path.length()) {
-      rd.fail(join(p, "s_end_m"), fmt(gap.s_end_m) + " is beyond the path end (" + fmt(sc.path.length()) + " m)",
-              g["s_end_m"]);
+      rd.fail(join(p, "s_end_m"),
+              fmt(gap.s_end_m) + " is beyond the path end (" + fmt(sc.path.length()) + " m)", g["s_end_m"]);
     }
     for (std::size_t j = 0; j < sc.gaps.size(); ++j) {
       if (sc.gaps[j].label == gap.label) {
-        rd.fail(join(p, "label"), "duplicate label '" + gap.label + "' (also gaps[" + std::to_string(j) + "])", g);
+        rd.fail(join(p, "label"),
+                "duplicate label '" + gap.label + "' (also gaps[" + std::to_string(j) + "])", g);
       }
     }
     sc.gaps.push_back(gap);
@@ -285,15 +291,6 @@ void parse_gaps(const Reader& rd, const YAML::Node& root, Scenario& sc) {
   sc.gaps = sorted;
 }
 
-// Curvature from a tag on: the segment that starts at the tag's s (within kJointSnap_m,
-// so that an s typed with four decimals still names the joint), else the one holding s.
-double derived_curvature_after(const geometry::Path& path, double s) {
-  for (const geometry::Segment& sg : path.segments()) {
-    if (std::abs(sg.s0_m - s) <= kJointSnap_m) return sg.curvature_1_m;
-  }
-  return path.curvature_at(s);
-}
-
 // A disc that bounds an object, for the overlap and inside-the-pool checks.
 struct Footprint {
   std::string key;
@@ -304,26 +301,41 @@ struct Footprint {
 void check_clear_of_tape(const Reader& rd, const Scenario& sc, const Footprint& f, const YAML::Node& at) {
   const double d = sc.path.project(f.c).distance_m;
   if (d < f.r + 0.5 * sc.tape_width_m) {
-    rd.fail(f.key, "overlaps the tape (centre " + fmt(d) + " m from the path, needs > " +
-                       fmt(f.r + 0.5 * sc.tape_width_m) + ")",
+    rd.fail(f.key,
+            "overlaps the tape (centre " + fmt(d) + " m from the path, needs > " +
+                fmt(f.r + 0.5 * sc.tape_width_m) + ")",
             at);
   }
 }
 
 void check_inside_pool(const Reader& rd, const Scenario& sc, const Footprint& f, const YAML::Node& at) {
   if (f.c.x - f.r < 0.0 || f.c.y - f.r < 0.0 || f.c.x + f.r > sc.pool_x_m || f.c.y + f.r > sc.pool_y_m) {
-    rd.fail(f.key, "is not inside the pool (centre (" + fmt(f.c.x) + ", " + fmt(f.c.y) + "), extent " + fmt(f.r) +
-                       " m)",
-            at);
+    rd.fail(
+        f.key,
+        "is not inside the pool (centre (" + fmt(f.c.x) + ", " + fmt(f.c.y) + "), extent " + fmt(f.r) + " m)",
+        at);
   }
 }
 
-// Position beside the path from (s_m, side, offset_m) in map n.
-Vec2 parse_beside(const Reader& rd, const YAML::Node& n, const std::string& p, const Scenario& sc, double* s_out) {
-  const double s = rd.number(n, p, "s_m");
-  if (s < 0.0 || s > sc.path.length()) {
-    rd.fail(join(p, "s_m"), fmt(s) + " is beyond the path (length " + fmt(sc.path.length()) + " m)", n["s_m"]);
+// The arc length of the joint within kJointSnap_m of s, else s: a tag typed at a curve's
+// start with four decimals is then exactly at it.
+double snap_to_joint(const geometry::Path& path, double s) {
+  for (const geometry::Segment& sg : path.segments()) {
+    if (std::abs(sg.s0_m - s) <= kJointSnap_m) return sg.s0_m;
   }
+  if (std::abs(path.length() - s) <= kJointSnap_m) return path.length();
+  return s;
+}
+
+// Position beside the path from (s_m, side, offset_m) in map n; snap: see snap_to_joint.
+Vec2 parse_beside(const Reader& rd, const YAML::Node& n, const std::string& p, const Scenario& sc, bool snap,
+                  double* s_out) {
+  double s = rd.number(n, p, "s_m");
+  if (s < 0.0 || s > sc.path.length()) {
+    rd.fail(join(p, "s_m"), fmt(s) + " is beyond the path (length " + fmt(sc.path.length()) + " m)",
+            n["s_m"]);
+  }
+  if (snap) s = snap_to_joint(sc.path, s);
   const bool left = rd.choice(n, p, "side", {"left", "right"}) == "left";
   const double off = rd.ranged(n, p, "offset_m", 0.0, 10.0, false);
   if (s_out) *s_out = s;
@@ -341,23 +353,25 @@ void parse_tags(const Reader& rd, const YAML::Node& root, Scenario& sc, std::vec
     rd.expect_map(t, p, {"id", "s_m", "side", "offset_m", "size_m", "yaw_deg", "curvature_after_1_m"});
     const long id = rd.integer(t, p, "id");
     if (id < 0 || id >= layout.ncodes) {
-      rd.fail(join(p, "id"), std::to_string(id) + " is not an id of " + sc.tag_family + " (0.." +
-                                 std::to_string(layout.ncodes - 1) + ")",
+      rd.fail(join(p, "id"),
+              std::to_string(id) + " is not an id of " + sc.tag_family + " (0.." +
+                  std::to_string(layout.ncodes - 1) + ")",
               t["id"]);
     }
     for (std::size_t j = 0; j < sc.tags.size(); ++j) {
       if (sc.tags[j].id == id) {
-        rd.fail(join(p, "id"), "duplicate id " + std::to_string(id) + " (also tags[" + std::to_string(j) + "])",
-                t["id"]);
+        rd.fail(join(p, "id"),
+                "duplicate id " + std::to_string(id) + " (also tags[" + std::to_string(j) + "])", t["id"]);
       }
     }
     Tag tag{};
     tag.id = static_cast<int>(id);
-    tag.center = parse_beside(rd, t, p, sc, &tag.s_m);
+    tag.center = parse_beside(rd, t, p, sc, true, &tag.s_m);
     tag.size_m = rd.ranged(t, p, "size_m", 0.01, 1.0, false);
     const double yaw_deg = rd.opt_number(t, p, "yaw_deg").value_or(0.0);
     tag.yaw_rad = geometry::wrap_pi(sc.path.pose_at(tag.s_m).theta + deg2rad(yaw_deg));
-    tag.curvature_after_1_m = derived_curvature_after(sc.path, tag.s_m);
+    // At a joint, Path::curvature_at gives the segment that starts there: the curvature after.
+    tag.curvature_after_1_m = sc.path.curvature_at(tag.s_m);
     if (const auto stated = rd.opt_number(t, p, "curvature_after_1_m")) {
       if (std::abs(*stated - tag.curvature_after_1_m) > kCurvatureTolerance_1_m) {
         rd.fail(join(p, "curvature_after_1_m"),
@@ -396,10 +410,12 @@ void parse_targets(const Reader& rd, const YAML::Node& root, Scenario& sc, std::
     const bool by_xy = t["x_m"].IsDefined() || t["y_m"].IsDefined();
     const bool by_s = t["s_m"].IsDefined() || t["side"].IsDefined() || t["offset_m"].IsDefined();
     if (by_xy == by_s) rd.fail(p, "give the position either as x_m, y_m or as s_m, side, offset_m", t);
-    tg.center = by_xy ? Vec2{rd.number(t, p, "x_m"), rd.number(t, p, "y_m")} : parse_beside(rd, t, p, sc, nullptr);
+    tg.center = by_xy ? Vec2{rd.number(t, p, "x_m"), rd.number(t, p, "y_m")}
+                      : parse_beside(rd, t, p, sc, false, nullptr);
     tg.radius_m = rd.ranged(t, p, "radius_m", 0.0, 1.0, true);
     const long slits = rd.integer(t, p, "slits");
-    if (slits < 0 || slits > 32) rd.fail(join(p, "slits"), std::to_string(slits) + " is out of range [0, 32]", t["slits"]);
+    if (slits < 0 || slits > 32)
+      rd.fail(join(p, "slits"), std::to_string(slits) + " is out of range [0, 32]", t["slits"]);
     tg.slits = static_cast<int>(slits);
     const Footprint f{p, tg.center, tg.radius_m};
     check_inside_pool(rd, sc, f, t);
@@ -414,8 +430,8 @@ void parse_targets(const Reader& rd, const YAML::Node& root, Scenario& sc, std::
 Scenario parse_scenario(const YAML::Node& root, const std::string& source_name) {
   const Reader rd(source_name);
   rd.expect_map(root, "",
-                {"name", "description", "pool", "tag_family", "tape_width_m", "colours", "path", "gaps", "tags",
-                 "targets", "vehicle_start", "goal_s_m"});
+                {"name", "description", "pool", "tag_family", "tape_width_m", "colours", "path", "gaps",
+                 "tags", "targets", "vehicle_start", "goal_s_m"});
   Scenario sc{};
   sc.name = rd.string(root, "", "name");
   if (const YAML::Node d = root["description"]; d.IsDefined() && !d.IsScalar()) {

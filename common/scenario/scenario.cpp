@@ -10,7 +10,9 @@
 namespace cohelm::scenario {
 
 ScenarioError::ScenarioError(const std::string& file, const std::string& key, const std::string& problem)
-    : std::runtime_error(file + ": " + (key.empty() ? std::string() : key + ": ") + problem), file_(file), key_(key) {}
+    : std::runtime_error(file + ": " + (key.empty() ? std::string() : key + ": ") + problem),
+      file_(file),
+      key_(key) {}
 
 bool Scenario::in_gap(double s_m) const {
   for (const Gap& g : gaps) {
@@ -21,8 +23,8 @@ bool Scenario::in_gap(double s_m) const {
 
 Truth Scenario::truth(const geometry::Pose2& q, std::optional<double> s_hint) const {
   const geometry::PathError pe = geometry::path_error(path, q, s_hint);
-  return {pe.proj.s_m,          pe.err.e1,           pe.err.e2,          pe.err.e3, pe.proj.curvature_1_m,
-          in_gap(pe.proj.s_m), pe.proj.segment, pe.proj.ref};
+  return {pe.proj.s_m,           pe.err.e1,           pe.err.e2,       pe.err.e3,
+          pe.proj.curvature_1_m, in_gap(pe.proj.s_m), pe.proj.segment, pe.proj.ref};
 }
 
 const Tag* Scenario::find_tag(int id) const {
@@ -61,7 +63,8 @@ Scenario load_scenario(const std::string& yaml_path) {
   } catch (const YAML::BadFile&) {
     throw ScenarioError(yaml_path, "", "cannot open the file");
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError(yaml_path, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw ScenarioError(yaml_path, "",
+                        "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   return parse_scenario(root, yaml_path);
 }

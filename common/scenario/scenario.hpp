@@ -45,8 +45,10 @@ struct Gap {
 /// the tag upright (bitmap row 0 at the image top, bitmap column 0 at the image left).
 /// From the loader, yaw_rad = path heading at s_m + the file's yaw_deg.
 ///
-/// curvature_after_1_m is the curvature of the path from this tag on (1/m, > 0 turns left):
-/// that of the segment starting at s_m, or at the tag's s_m if it lies inside a segment.
+/// s_m is the arc length of the path point the tag stands beside; the loader snaps an s_m
+/// within 1 mm of a segment joint onto the joint. curvature_after_1_m is the curvature of
+/// the path from this tag on (1/m, > 0 turns left): that of the segment starting at s_m, or
+/// of the segment holding s_m if the tag is not at a joint.
 struct Tag {
   int id;
   double s_m;
@@ -66,13 +68,13 @@ struct Target {
 
 /// Ground truth of a pose against the path (frames.hpp conventions, geometry::path_error).
 struct Truth {
-  double s_m;            ///< arc length of the closest path point
-  double e1_m, e2_m;     ///< errors in the vehicle frame, m (e2 > 0: path to the left)
-  double e3_rad;         ///< theta_r - theta wrapped to [-pi, pi)
-  double rho_1_m;        ///< path curvature at the closest point, 1/m
-  bool in_gap;           ///< the closest point lies in a gap (no tape there)
-  std::size_t segment;   ///< index of the segment holding the closest point
-  geometry::Pose2 ref;   ///< the closest point with the path heading
+  double s_m;           ///< arc length of the closest path point
+  double e1_m, e2_m;    ///< errors in the vehicle frame, m (e2 > 0: path to the left)
+  double e3_rad;        ///< theta_r - theta wrapped to [-pi, pi)
+  double rho_1_m;       ///< path curvature at the closest point, 1/m
+  bool in_gap;          ///< the closest point lies in a gap (no tape there)
+  std::size_t segment;  ///< index of the segment holding the closest point
+  geometry::Pose2 ref;  ///< the closest point with the path heading
 };
 
 /// A colour, 8-bit BGR (OpenCV channel order).
@@ -97,10 +99,10 @@ struct Scenario {
   std::vector<geometry::SegmentSpec> segments;
   geometry::Path path;
   geometry::Pose2 vehicle_start;
-  double goal_s_m;      ///< arc length at which a run is finished, in (0, path length]
-  double tape_width_m;  ///< width of the tape, m, centred on the path
-  std::vector<Gap> gaps;      ///< sorted by s_start_m, not overlapping
-  std::vector<Tag> tags;      ///< in file order, ids unique
+  double goal_s_m;              ///< arc length at which a run is finished, in (0, path length]
+  double tape_width_m;          ///< width of the tape, m, centred on the path
+  std::vector<Gap> gaps;        ///< sorted by s_start_m, not overlapping
+  std::vector<Tag> tags;        ///< in file order, ids unique
   std::vector<Target> targets;  ///< in file order, ids unique
   Colours colours;
 
@@ -145,7 +147,7 @@ class ScenarioError : public std::runtime_error {
   std::string key_;
 };
 
-Scenario load_scenario(const std::string& yaml_path);  // throws ScenarioError
+Scenario load_scenario(const std::string& yaml_path);                             // throws ScenarioError
 Scenario parse_scenario(const YAML::Node& root, const std::string& source_name);  // throws ScenarioError
 /// "u_path" or "u_path.yaml" or a path -> an existing file. Searched: the argument as given
 /// (with ".yaml" appended if it has no extension), $COHELM_SOURCE_DIR/deploy/scenarios,
