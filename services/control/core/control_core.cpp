@@ -5,12 +5,15 @@
 #include <stdexcept>
 
 #include "common/geometry/frames.hpp"
+#include "services/control/core/smooth_step.hpp"
 #include "services/control/core/stick_map.hpp"
 
 namespace cohelm::control {
 namespace {
 
 constexpr double kNsToS = 1e-9;
+// A ramp of n equal steps must end on its n-th step, not one later by rounding.
+constexpr double kSigmaSnap = 1e-9;
 
 InputCheck fail(InputFault f, const char* field) { return {f, field}; }
 
@@ -58,10 +61,7 @@ InputCheck check_path(const PathSample& s, const ControlParams& p) {
   return c;
 }
 
-double blend_profile(double sigma) {
-  const double x = std::clamp(sigma, 0.0, 1.0);
-  return x * x * x * (x * (6.0 * x - 15.0) + 10.0);
-}
+double blend_profile(double sigma) { return quintic_step(sigma); }
 
 ControlCore::ControlCore(const ControlParams& params) : params_(params), mode_(params.initial_mode) {
   const std::string err = validate_params(params_);
@@ -126,10 +126,10 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
   const double down = p.fade_out_s > 0.0 ? dt_s / p.fade_out_s : 1.0;
   if (wanted && !(source_ == LawSource::kHeld && sigma_ > 0.0)) {
     source_ = LawSource::kLive;
-    sigma_ = std::min(1.0, sigma_ + up);
+    sigma_ = sigma_ + up > 1.0 - kSigmaSnap ? 1.0 : sigma_ + up;
   } else {
     if (source_ == LawSource::kLive && !path_usable) source_ = LawSource::kHeld;
-    sigma_ = std::max(0.0, sigma_ - down);
+    sigma_ = sigma_ - down < kSigmaSnap ? 0.0 : sigma_ - down;
     if (sigma_ == 0.0) source_ = LawSource::kNone;
   }
 

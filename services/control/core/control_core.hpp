@@ -24,8 +24,8 @@ namespace cohelm::control {
 InputCheck check_operator(const OperatorSample& s, const ControlParams& p);
 InputCheck check_path(const PathSample& s, const ControlParams& p);
 
-/// Quintic smoothstep 6x^5 - 15x^4 + 10x^3 on [0, 1] (clamped): C2, zero first and second
-/// derivative at both ends. The blend weight is blend_profile(sigma), sigma ramping linearly.
+/// The blend weight as a function of its linear phase sigma: quintic_step (C2, largest
+/// slope 15/8).
 double blend_profile(double sigma);
 
 class ControlCore {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/geometry/frames.hpp"
+
 namespace cohelm::control {
 namespace {
 
@@ -28,6 +30,8 @@ std::string validate_params(const ControlParams& p) {
       {"alpha_1_m", p.alpha_1_m, 0.0, 50.0, true},
       {"beta_max_rad", p.beta_max_rad, 0.0, 1.5, true},
       {"e3_margin_rad", p.e3_margin_rad, 0.01, 1.0, false},
+      {"feedforward_fade_rad", p.feedforward_fade_rad, 0.01, 0.5 * (0.5 * geometry::kPi - p.e3_margin_rad),
+       false},
       {"curvature_margin", p.curvature_margin, 0.01, 0.9, false},
       {"v_max_m_s", p.v_max_m_s, 0.0, 2.0, true},
       {"omega_max_rad_s", p.omega_max_rad_s, 0.0, 3.0, true},

@@ -27,6 +27,10 @@ struct ControlParams {
   /// (cos e3 + rho e2)) and applies the Sontag formula to the remaining drift. Without
   /// it the law chatters on arcs (README). Default true.
   bool curvature_feedforward{true};
+  /// The feedforward fades out (quintic) over this last part of the e3 range of D,
+  /// ending at |e3| = pi/2 - e3_margin_rad, where it would turn the vehicle away from
+  /// the path heading. Default 0.3, range [0.01, (pi/2 - e3_margin_rad) / 2], rad.
+  double feedforward_fade_rad{0.3};
   /// The law is evaluated with |e3| clamped to pi/2 - e3_margin_rad (domain D).
   /// Default 0.1, range [0.01, 1.0], rad.
   double e3_margin_rad{0.1};

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/geometry/frames.hpp"
+#include "services/control/core/smooth_step.hpp"
 
 namespace cohelm::control {
 namespace {
@@ -79,16 +80,23 @@ LawOutput path_following_law(const LawInput& in, const ControlParams& p) {
 
   const ErrorDynamics d = error_dynamics(e2, e3, rho, V, out.beta_rad);
   out.b = p.k2_1_m2 * e2 * d.g1_m_rad + p.k3_1_rad2 * e3 * d.g2;
+  // Sontag's formula is applied to the drift f + g u_ff with input u - u_ff. For any
+  // u_ff this gives V0' = -c0 b^2 - sqrt(a^2 + b^4) and leaves a at e3 = 0 unchanged, so
+  // the CLF condition holds whatever the weight lambda.
+  double lambda = 0.0;
   if (p.curvature_feedforward) {
-    // u_ff makes e3' = 0 with no feedback; the drift left over, f + g u_ff, is zero at
-    // e = 0, so the origin is an equilibrium also on a curve.
-    const double denom = std::cos(e3) + rho * e2;  // >= curvature_margin cos e3 > 0 in D
-    out.u_ff_rad_s = rho * V * std::cos(out.beta_rad) / denom;
-    const double f1 = V * (std::cos(out.beta_rad) * std::sin(e3) / denom - std::sin(out.beta_rad));
-    out.a = p.k2_1_m2 * e2 * f1;  // the second component of f + g u_ff is 0
-  } else {
-    out.a = p.k2_1_m2 * e2 * d.f1_m_s + p.k3_1_rad2 * e3 * d.f2_rad_s;
+    // lambda = 1 gives e3' = 0 without feedback, so e = 0 is an equilibrium on a curve.
+    // It fades to 0 at the edge of D, where u_ff ~ 1 / cos e3 would turn the wrong way.
+    const double lim = 0.5 * geometry::kPi - p.e3_margin_rad;
+    lambda = quintic_step((lim - std::abs(e3)) / p.feedforward_fade_rad);
   }
+  const double cb = std::cos(out.beta_rad);
+  const double denom = std::cos(e3) + rho * e2;  // >= curvature_margin cos e3 > 0 in D
+  out.u_ff_rad_s = lambda * rho * V * cb / denom;
+  // f + g u_ff in closed form: the second component cancels exactly for lambda = 1.
+  const double f1 = V * (cb * std::tan(e3) * (1.0 - lambda * rho * e2 / denom) - std::sin(out.beta_rad));
+  const double f2 = (1.0 - lambda) * d.f2_rad_s;
+  out.a = p.k2_1_m2 * e2 * f1 + p.k3_1_rad2 * e3 * f2;
   out.u_unsat_rad_s = out.u_ff_rad_s + sontag_feedback(out.a, out.b, p.c0_1_s);
   out.saturated = !(std::abs(out.u_unsat_rad_s) <= p.omega_max_rad_s);
   out.u_rad_s = std::clamp(out.u_unsat_rad_s, -p.omega_max_rad_s, p.omega_max_rad_s);

@@ -61,10 +61,12 @@ struct LawOutput {
   bool saturated{false};      ///< |u_unsat| > omega_max
 };
 
-/// One evaluation of the law. Outside D (|e3| > pi/2 - e3_margin, or 1 + rho e2/cos e3 <
-/// curvature_margin) the errors are clamped onto the margin of D, which keeps u
-/// continuous and finite, of the sign that turns the heading toward the path's.
-/// Finite inputs give finite outputs.
+/// One evaluation of the law: u = u_ff + Sontag feedback on the drift f + g u_ff, with
+/// u_ff = lambda rho V cos beta / (cos e3 + rho e2) (0 when curvature_feedforward is off;
+/// lambda fades from 1 to 0 over the last feedforward_fade_rad of |e3| in D). Outside D (|e3| > pi/2 -
+/// e3_margin, or 1 + rho e2/cos e3 < curvature_margin) the errors are clamped onto the margin of D, which
+/// keeps u continuous and finite, of the sign that turns the heading toward the path's. Finite inputs give
+/// finite outputs.
 LawOutput path_following_law(const LawInput& in, const ControlParams& p);
 
 /// K2 e2^2/2 + K3 e3^2/2.
