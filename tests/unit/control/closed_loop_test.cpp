@@ -1,0 +1,243 @@
+// The law in closed loop with the kinematics of frames.hpp: the true pose is integrated
+// against a geometry::Path and the errors are re-measured from it every 20 ms cycle.
+// Ideal stick: the vehicle turns at h(h^-1(u)). Default parameters (so the default
+// saturation omega_max = 0.5 rad/s acts) unless a test says otherwise.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "services/control/core/path_following_law.hpp"
+#include "services/control/core/stick_map.hpp"
+#include "tests/unit/control/kinematics.hpp"
+
+namespace cohelm::control {
+namespace {
+
+using geometry::kPi;
+
+constexpr double kDeg = kPi / 180.0;
+constexpr double kDt = 0.02;  // control cycle, s
+constexpr double kConvergedE2 = 0.01;
+constexpr double kConvergedE3 = 1.0 * kDeg;
+
+struct RunResult {
+  bool measured{true};        // the reference point was found every cycle
+  double settle_s{-1.0};      // from then on |e2| < 1 cm and |e3| < 1 deg; -1 never
+  double v0_rise_max{0.0};    // largest one-cycle increase of V0
+  double v0_rise_clean{0.0};  // ... on cycles neither saturated, clamped nor in the bridge
+  int saturated_cycles{0};
+  double late_du_max{0.0};  // largest one-cycle change of omega over the last third
+  double final_e2{0.0};
+  double final_e3{0.0};
+};
+
+RunResult simulate(const geometry::Path& path, double s0, double e2_0, double e3_0, double V,
+                   double duration_s, const ControlParams& p) {
+  RunResult run;
+  geometry::Pose2 q = test::pose_with_error(path, s0, e2_0, e3_0);
+  double s = s0;
+  double v0_prev = -1.0;
+  double omega_prev = 0.0;
+  const int steps = static_cast<int>(duration_s / kDt);
+  for (int k = 0; k <= steps; ++k) {
+    const test::LateralError m = test::lateral_axis_error(path, q, s);
+    if (!m.ok) {
+      run.measured = false;
+      return run;
+    }
+    s = m.s_m;
+    const LawOutput law = path_following_law({m.e2_m, m.e3_rad, m.rho_1_m, V}, p);
+    const double omega = stick_to_yaw_rate(yaw_rate_to_stick(law.u_rad_s, p), p);
+    if (v0_prev >= 0.0) {
+      const double rise = law.v0 - v0_prev;
+      run.v0_rise_max = std::max(run.v0_rise_max, rise);
+      const bool clean = !law.saturated && !law.fallback && std::abs(law.u_rad_s) >= p.guidance_bridge_rad_s;
+      if (clean) run.v0_rise_clean = std::max(run.v0_rise_clean, rise);
+    }
+    if (law.saturated) ++run.saturated_cycles;
+    if (k > 2 * steps / 3) run.late_du_max = std::max(run.late_du_max, std::abs(omega - omega_prev));
+    omega_prev = omega;
+    v0_prev = law.v0;
+    const bool in = std::abs(m.e2_m) < kConvergedE2 && std::abs(m.e3_rad) < kConvergedE3;
+    if (!in) run.settle_s = -1.0;
+    if (in && run.settle_s < 0.0) run.settle_s = k * kDt;
+    run.final_e2 = m.e2_m;
+    run.final_e3 = m.e3_rad;
+    q = test::integrate(q, {V * std::cos(law.beta_rad), V * std::sin(law.beta_rad), omega}, kDt);
+  }
+  return run;
+}
+
+struct Summary {
+  int runs{0};
+  int settled{0};
+  double worst_settle_s{0.0};
+  double worst_v0_rise{0.0};
+  double worst_clean_rise{0.0};
+  int runs_saturating{0};
+};
+
+// 7 x 9 initial conditions, |e2| <= 0.5 m, |e3| <= 60 deg.
+Summary sweep(const geometry::Path& path, double s0, double V, double duration_s, const ControlParams& p) {
+  Summary sum;
+  for (double e2 : {-0.5, -0.3, -0.1, 0.0, 0.1, 0.3, 0.5}) {
+    for (double e3 : {-60.0, -40.0, -20.0, -5.0, 0.0, 5.0, 20.0, 40.0, 60.0}) {
+      const RunResult r = simulate(path, s0, e2, e3 * kDeg, V, duration_s, p);
+      EXPECT_TRUE(r.measured) << "e2 " << e2 << " e3 " << e3;
+      ++sum.runs;
+      if (r.settle_s >= 0.0) ++sum.settled;
+      EXPECT_GE(r.settle_s, 0.0) << "no convergence from e2 " << e2 << " e3 " << e3 << " V " << V
+                                 << ": final " << r.final_e2 << " " << r.final_e3;
+      sum.worst_settle_s = std::max(sum.worst_settle_s, r.settle_s);
+      sum.worst_v0_rise = std::max(sum.worst_v0_rise, r.v0_rise_max);
+      sum.worst_clean_rise = std::max(sum.worst_clean_rise, r.v0_rise_clean);
+      if (r.saturated_cycles > 0) ++sum.runs_saturating;
+    }
+  }
+  std::printf(
+      "V %+.2f rho %+.3f: %d/%d settled, worst %.2f s, V0 rise max %.2g (clean %.2g), %d saturating\n", V,
+      path.curvature_at(s0), sum.settled, sum.runs, sum.worst_settle_s, sum.worst_v0_rise,
+      sum.worst_clean_rise, sum.runs_saturating);
+  return sum;
+}
+
+// V0 may only grow by rounding (1e-12) unless the law is saturated or clamped, or the
+// ideal stick is inside the guidance bridge (|u| < 5 mrad/s, where h(h^-1(u)) < u): there
+// it grows by up to kV0Bridge (measured 5.4e-11 at 0.15 m/s, near the end of a run).
+constexpr double kV0Rounding = 1e-12;
+constexpr double kV0Bridge = 1e-9;
+
+geometry::Path line() { return geometry::Path({0, 0, 0.4}, {{12.0, 0.0}}); }
+geometry::Path arc(double rho) { return geometry::Path({0, 0, -0.2}, {{6.0 / std::abs(rho), rho}}); }
+
+TEST(ClosedLoop, StraightLineFromManyStartsAtTypicalSpeeds) {
+  // Measured: worst settling 7.6 s at 0.2 m/s, 10.1 s at 0.15 m/s, 5.6 s at 0.3 m/s.
+  ControlParams p;
+  for (double V : {0.15, 0.2, 0.3}) {
+    const Summary s = sweep(line(), 0.5, V, 30.0, p);
+    EXPECT_EQ(s.settled, 63);
+    EXPECT_LT(s.worst_settle_s, 12.0) << "V " << V;
+    EXPECT_LE(s.worst_v0_rise, kV0Bridge) << "V " << V;
+    EXPECT_LE(s.worst_clean_rise, kV0Rounding) << "V " << V;
+    EXPECT_GT(s.runs_saturating, 10);  // the claim covers saturated starts too
+  }
+  // With the exact inverse (no bridge) V0 never rises, saturation included.
+  p.guidance_bridge_rad_s = 0.0;
+  for (double V : {0.15, 0.2, 0.3}) {
+    const Summary s = sweep(line(), 0.5, V, 30.0, p);
+    EXPECT_EQ(s.settled, 63);
+    EXPECT_LE(s.worst_v0_rise, kV0Rounding) << "V " << V;
+  }
+}
+
+TEST(ClosedLoop, ArcsOfBothSignsRadius1p5) {
+  // R = 1.5 m, 6 m travelled in 30 s at 0.2 m/s. Measured worst settling 7.8 s (6.6 s at
+  // 0.3 m/s); V0 never rose beyond rounding, default limits, from any of the 63 starts.
+  const ControlParams p;
+  for (double rho : {1.0 / 1.5, -1.0 / 1.5}) {
+    for (double V : {0.2, 0.3}) {
+      const Summary s = sweep(arc(rho), 0.3, V, V > 0.25 ? 20.0 : 30.0, p);
+      EXPECT_EQ(s.settled, 63);
+      EXPECT_LT(s.worst_settle_s, 12.0) << "rho " << rho << " V " << V;
+      EXPECT_LE(s.worst_v0_rise, kV0Bridge) << "rho " << rho << " V " << V;
+      EXPECT_LE(s.worst_clean_rise, kV0Rounding) << "rho " << rho << " V " << V;
+    }
+  }
+}
+
+TEST(ClosedLoop, TightArcsSaturationIsTheOnlyCauseOfV0Rising) {
+  // R = 1 m at 0.3 m/s: starting 0.5 m inside the curve with e3 = 60 deg puts the start
+  // on the edge of D, where the law asks more than omega_max. Measured: V0 rises by up
+  // to 0.012 per cycle there (from V0 = 0.67) and only on saturated or clamped cycles;
+  // every start still settles (worst 8.2 s). With omega_max = 3 rad/s it never rises.
+  ControlParams p;
+  for (double rho : {1.0, -1.0}) {
+    const Summary s = sweep(arc(rho), 0.5, 0.3, 15.0, p);
+    EXPECT_EQ(s.settled, 63);
+    EXPECT_LT(s.worst_settle_s, 12.0);
+    EXPECT_GT(s.worst_v0_rise, 1e-3);
+    EXPECT_LE(s.worst_clean_rise, kV0Rounding);
+  }
+  p.omega_max_rad_s = 3.0;
+  for (double rho : {1.0, -1.0}) {
+    const Summary s = sweep(arc(rho), 0.5, 0.3, 15.0, p);
+    EXPECT_EQ(s.settled, 63);
+    EXPECT_LE(s.worst_clean_rise, kV0Rounding);
+    EXPECT_LE(s.worst_v0_rise, kV0Bridge);
+  }
+}
+
+TEST(ClosedLoop, ReversingConverges) {
+  // V < 0: beta = sgn(V) atan(alpha e2) keeps the lateral motion toward the path.
+  const ControlParams p;
+  const Summary straight = sweep(line(), 11.5, -0.2, 30.0, p);
+  EXPECT_EQ(straight.settled, 63);
+  EXPECT_LE(straight.worst_clean_rise, kV0Rounding);
+  for (double rho : {1.0 / 1.5, -1.0 / 1.5}) {
+    const geometry::Path a = arc(rho);
+    const Summary s = sweep(a, a.length() - 0.3, -0.2, 30.0, p);
+    EXPECT_EQ(s.settled, 63);
+    EXPECT_LT(s.worst_settle_s, 12.0);
+    EXPECT_LE(s.worst_clean_rise, kV0Rounding);
+    EXPECT_LE(s.worst_v0_rise, kV0Bridge);
+  }
+}
+
+TEST(ClosedLoop, CurvatureFeedforwardRemovesChatterOnArcs) {
+  // Without the feedforward, e = 0 is not an equilibrium on an arc (e3' = rho V there)
+  // and the Sontag formula slides on e3 = 0: omega flips between about 0 and 2 rho V
+  // every cycle. Measured over the last 10 s from e2 = 0.2, e3 = 20 deg on R = 1.5 m at
+  // 0.2 m/s: 0.267 rad/s per cycle (2 rho V = 0.267) without, 1.7e-9 with.
+  ControlParams p;
+  const geometry::Path a = arc(1.0 / 1.5);
+  const RunResult with = simulate(a, 0.3, 0.2, 20 * kDeg, 0.2, 30.0, p);
+  p.curvature_feedforward = false;
+  const RunResult without = simulate(a, 0.3, 0.2, 20 * kDeg, 0.2, 30.0, p);
+  EXPECT_GE(with.settle_s, 0.0);
+  EXPECT_GE(without.settle_s, 0.0);  // it does converge, by sliding
+  std::printf("late per-cycle |d omega|: %.3g with feedforward, %.3g without\n", with.late_du_max,
+              without.late_du_max);
+  EXPECT_LT(with.late_du_max, 1e-5);
+  EXPECT_GT(without.late_du_max, 0.2);
+}
+
+TEST(ClosedLoop, HoveringTurnsInPlaceToThePathHeading) {
+  // V = 0: no translation at all, and the heading aligns, also from the fallback region
+  // |e3| > 84 deg (there the errors come from the closest point: the lateral axis does
+  // not cross the line).
+  const ControlParams p;
+  const geometry::Path path = line();
+  for (double e3_0 : {-170.0, -120.0, -60.0, -20.0, 30.0, 89.0, 120.0, 175.0}) {
+    const geometry::Pose2 q0 = test::pose_with_error(path, 5.0, 0.0, 0.0);
+    geometry::Pose2 q{q0.x - 0.3 * std::sin(q0.theta), q0.y + 0.3 * std::cos(q0.theta),
+                      q0.theta - e3_0 * kDeg};
+    const double x0 = q.x, y0 = q.y;
+    double s = 5.0;
+    double e3 = 0.0;
+    double settle = -1.0;
+    for (int k = 0; k < static_cast<int>(20.0 / kDt); ++k) {
+      test::LateralError m = test::lateral_axis_error(path, q, s);
+      if (!m.ok) {
+        const geometry::PathError pe = geometry::path_error(path, q);
+        m = {true, pe.proj.s_m, pe.err.e2, pe.err.e3, 0.0};
+      }
+      s = m.s_m;
+      e3 = m.e3_rad;
+      const LawOutput law = path_following_law({m.e2_m, m.e3_rad, m.rho_1_m, 0.0}, p);
+      const double omega = stick_to_yaw_rate(yaw_rate_to_stick(law.u_rad_s, p), p);
+      q = test::integrate(q, {0.0 * std::cos(law.beta_rad), 0.0 * std::sin(law.beta_rad), omega}, kDt);
+      if (std::abs(e3) < kConvergedE3 && settle < 0.0) settle = k * kDt;
+    }
+    EXPECT_EQ(q.x, x0);
+    EXPECT_EQ(q.y, y0);
+    EXPECT_LT(std::abs(e3), kConvergedE3) << "from " << e3_0;
+    EXPECT_LT(settle, 12.0) << "from " << e3_0;
+    std::printf("hover from %+.0f deg: aligned to 1 deg after %.2f s\n", e3_0, settle);
+  }
+}
+
+}  // namespace
+}  // namespace cohelm::control
