@@ -1,0 +1,66 @@
+// Turns the bytes of a camera frame (idl/camera.idl: JPEG, GRAY8 or BGR8) into an
+// OpenCV image, refusing anything that breaks the configured limits BEFORE any pixel
+// buffer is allocated: a JPEG's dimensions are read from its SOF header first, so a
+// small file that declares a huge image cannot exhaust memory. Never throws.
+// Free functions, thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace cohelm::vision {
+
+/// Mirrors camera::Encoding.
+enum class Encoding : std::uint8_t {
+  kJpeg = 0,   ///< a JPEG file (baseline or extended sequential, 8-bit)
+  kGray8 = 1,  ///< width * height bytes, row-major
+  kBgr8 = 2,   ///< width * height * 3 bytes, row-major, B G R
+};
+
+/// A frame as received. The bytes are borrowed: they must outlive the call that takes
+/// the view (and, for raw encodings, any image that decode_frame returns from them).
+struct FrameView {
+  std::span<const std::uint8_t> data;
+  Encoding encoding{Encoding::kJpeg};
+  int width_px{0};   ///< declared width, px (for JPEG: 0 = take it from the header)
+  int height_px{0};  ///< declared height, px (for JPEG: 0 = take it from the header)
+};
+
+/// Hard limits checked before decoding.
+struct DecodeLimits {
+  int max_width_px{4096};           ///< default 4096, range 16..16384, px
+  int max_height_px{4096};          ///< default 4096, range 16..16384, px
+  int min_width_px{16};             ///< default 16, range 1..max, px: smaller frames carry no usable path
+  int min_height_px{16};            ///< default 16, range 1..max, px
+  std::size_t max_bytes{8u << 20};  ///< default 8 MiB, range 1 KiB..256 MiB, bytes of one frame
+  bool allow_progressive{false};    ///< default false: progressive JPEGs cost many passes to decode
+};
+
+/// Width and height read from a JPEG header.
+struct JpegInfo {
+  int width_px{0};
+  int height_px{0};
+  int components{0};  ///< 1 (gray) or 3 (colour)
+  bool progressive{false};
+};
+
+/// Parses the JPEG marker chain up to the first SOF segment. Returns nullopt and sets
+/// *reason (when given) if the data is not a well-formed JPEG header.
+std::optional<JpegInfo> peek_jpeg(std::span<const std::uint8_t> data, std::string* reason = nullptr);
+
+/// A decoded frame: exactly one of bgr / gray is non-empty when ok.
+struct DecodedFrame {
+  bool ok{false};
+  std::string reason;  ///< why not ok
+  cv::Mat bgr;         ///< CV_8UC3 (JPEG colour or BGR8; BGR8 borrows the input bytes)
+  cv::Mat gray;        ///< CV_8UC1 (grayscale JPEG or GRAY8; GRAY8 borrows the input bytes)
+};
+
+/// Validates and decodes one frame. Catches every exception from OpenCV.
+DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& limits);
+
+}  // namespace cohelm::vision

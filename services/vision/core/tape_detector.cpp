@@ -1,0 +1,512 @@
+#include "services/vision/core/tape_detector.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace cohelm::vision {
+namespace {
+
+using geometry::CameraModel;
+using geometry::Pixel;
+using geometry::Vec2;
+
+Vec2 left_of(Vec2 t) { return {-t.y, t.x}; }
+
+Vec2 unit(Vec2 v) {
+  const double n = geometry::norm(v);
+  return n > 0.0 ? (1.0 / n) * v : Vec2{1.0, 0.0};
+}
+
+// Bilinear value of a 0/255 mask, scaled to 0..1; false outside the image (also for NaN).
+bool sample_mask(const cv::Mat& m, Pixel p, double& out) {
+  if (!(p.u >= 0.0 && p.v >= 0.0 && p.u <= m.cols - 1.0 && p.v <= m.rows - 1.0)) return false;
+  const int u0 = static_cast<int>(p.u);
+  const int v0 = static_cast<int>(p.v);
+  const int u1 = std::min(u0 + 1, m.cols - 1);
+  const int v1 = std::min(v0 + 1, m.rows - 1);
+  const double fu = p.u - u0;
+  const double fv = p.v - v0;
+  const std::uint8_t* r0 = m.ptr<std::uint8_t>(v0);
+  const std::uint8_t* r1 = m.ptr<std::uint8_t>(v1);
+  out = ((1.0 - fu) * (1.0 - fv) * r0[u0] + fu * (1.0 - fv) * r0[u1] + (1.0 - fu) * fv * r1[u0] +
+         fu * fv * r1[u1]) /
+        255.0;
+  return true;
+}
+
+enum class Probe : std::uint8_t { kOk, kNoTape, kOutside, kBadWidth, kTruncated };
+
+struct Profile {
+  double a{0.0};  // station along the frame tangent, m
+  Probe result{Probe::kNoTape};
+  double mid{0.0};    // centre of the tape cross-section along the frame normal, m
+  double width{0.0};  // m
+};
+
+// Local frame of the fit: origin o, tangent t, left normal n (body frame, m).
+struct Frame {
+  Vec2 o;
+  Vec2 t;
+  Vec2 n;
+};
+
+struct ProbeSetup {
+  const cv::Mat* sel;
+  const CameraModel* cam;
+  double h_m;
+  double half_span_m;  // how far each side of the expected centreline a profile looks
+  double step_m;       // profile sampling step (about half a pixel)
+  double width_m;
+  double width_tol;
+};
+
+// One cross-section: the tape run nearest the expected centreline, with sub-pixel edges.
+Profile probe(const ProbeSetup& s, const Frame& f, double a, std::vector<double>& vals,
+              std::vector<std::uint8_t>& inside) {
+  Profile pr;
+  pr.a = a;
+  const Vec2 c = f.o + a * f.t;
+  const int n = static_cast<int>(std::ceil(2.0 * s.half_span_m / s.step_m)) + 1;
+  vals.assign(static_cast<std::size_t>(n), 0.0);
+  inside.assign(static_cast<std::size_t>(n), 0);
+  bool any_outside = false;
+  for (int j = 0; j < n; ++j) {
+    const double m = -s.half_span_m + j * s.step_m;
+    const Pixel px = geometry::project_body(*s.cam, c + m * f.n, s.h_m);
+    double v = 0.0;
+    const bool in = sample_mask(*s.sel, px, v);
+    inside[static_cast<std::size_t>(j)] = in ? 1 : 0;
+    vals[static_cast<std::size_t>(j)] = in ? v : 0.0;
+    any_outside = any_outside || !in;
+  }
+  const auto pos = [&](int j) { return -s.half_span_m + j * s.step_m; };
+  // Position where the profile crosses 0.5 between samples j0 and j0 + 1.
+  const auto crossing = [&](int j0) {
+    const double v0 = vals[static_cast<std::size_t>(j0)];
+    const double v1 = vals[static_cast<std::size_t>(j0 + 1)];
+    const double f01 = std::abs(v1 - v0) > 1e-9 ? (0.5 - v0) / (v1 - v0) : 0.5;
+    return pos(j0) + std::clamp(f01, 0.0, 1.0) * s.step_m;
+  };
+  double best_dist = 1e9;
+  bool found = false;
+  Probe best_result = Probe::kNoTape;
+  int j = 0;
+  while (j < n) {
+    if (vals[static_cast<std::size_t>(j)] < 0.5) {
+      ++j;
+      continue;
+    }
+    const int js = j;
+    while (j < n && vals[static_cast<std::size_t>(j)] >= 0.5) ++j;
+    const int je = j - 1;  // last sample of the run
+    Probe result = Probe::kOk;
+    double lo = pos(js);
+    double hi = pos(je);
+    if (js == 0 || je == n - 1) {
+      result = Probe::kTruncated;
+    } else if (!inside[static_cast<std::size_t>(js - 1)] || !inside[static_cast<std::size_t>(je + 1)]) {
+      result = Probe::kOutside;
+    } else {
+      lo = crossing(js - 1);
+      hi = crossing(je);
+    }
+    const double mid = 0.5 * (lo + hi);
+    const double dist = (lo <= 0.0 && hi >= 0.0) ? 0.0 : std::min(std::abs(lo), std::abs(hi));
+    if (dist < best_dist) {
+      best_dist = dist;
+      found = true;
+      best_result = result;
+      pr.mid = mid;
+      pr.width = hi - lo;
+    }
+  }
+  if (!found) {
+    pr.result = any_outside ? Probe::kOutside : Probe::kNoTape;
+    return pr;
+  }
+  if (best_result == Probe::kOk && std::abs(pr.width - s.width_m) > s.width_tol * s.width_m) {
+    best_result = Probe::kBadWidth;
+  }
+  pr.result = best_result;
+  return pr;
+}
+
+// m(a) = c0 + c1 a + c2 a^2, the centreline's offset along the frame normal.
+struct Quad {
+  double c0{0.0}, c1{0.0}, c2{0.0};
+  double at(double a) const { return c0 + a * (c1 + a * c2); }
+  double slope(double a) const { return c1 + 2.0 * c2 * a; }
+};
+
+// Least squares; a line when there are too few profiles for a curvature.
+// Tricube weights around the frame origin (the foot, once settled) make it a local
+// regression: where the curvature jumps (line -> arc joints) the far profiles no longer
+// tilt the tangent at the foot.
+bool fit_quad(const std::vector<Profile>& ps, const std::vector<std::uint8_t>& use, double weight_half_m,
+              Quad& q) {
+  // Normal equations of [1 a a^2] in double: the window is centred, so they stay well conditioned.
+  std::array<double, 5> sa{};  // sums of a^k
+  std::array<double, 3> sm{};  // sums of m a^k
+  std::size_t cnt = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (!use[i]) continue;
+    const double a = ps[i].a;
+    double w = 1.0;
+    if (weight_half_m > 0.0) {
+      const double x = std::min(1.0, std::abs(a) / weight_half_m);
+      w = std::pow(1.0 - x * x * x, 3);
+    }
+    double ak = w;
+    for (std::size_t k = 0; k < 5; ++k) {
+      sa[k] += ak;
+      if (k < 3) sm[k] += ps[i].mid * ak;
+      ak *= a;
+    }
+    ++cnt;
+  }
+  if (cnt < 2) return false;
+  if (cnt < 4) {
+    const double det = sa[0] * sa[2] - sa[1] * sa[1];
+    if (std::abs(det) < 1e-15) return false;
+    q.c2 = 0.0;
+    q.c1 = (sa[0] * sm[1] - sa[1] * sm[0]) / det;
+    q.c0 = (sm[0] - q.c1 * sa[1]) / sa[0];
+    return true;
+  }
+  double m[3][4] = {{sa[0], sa[1], sa[2], sm[0]}, {sa[1], sa[2], sa[3], sm[1]}, {sa[2], sa[3], sa[4], sm[2]}};
+  for (int col = 0; col < 3; ++col) {
+    int piv = col;
+    for (int r = col + 1; r < 3; ++r) {
+      if (std::abs(m[r][col]) > std::abs(m[piv][col])) piv = r;
+    }
+    if (std::abs(m[piv][col]) < 1e-18) return false;
+    if (piv != col) {
+      for (int k = 0; k < 4; ++k) std::swap(m[piv][k], m[col][k]);
+    }
+    for (int r = 0; r < 3; ++r) {
+      if (r == col) continue;
+      const double f = m[r][col] / m[col][col];
+      for (int k = col; k < 4; ++k) m[r][k] -= f * m[col][k];
+    }
+  }
+  q.c0 = m[0][3] / m[0][0];
+  q.c1 = m[1][3] / m[1][1];
+  q.c2 = m[2][3] / m[2][2];
+  return true;
+}
+
+// Arc parameter of the point of the fitted centreline nearest (ar, mr): Newton on the
+// squared distance, from the straight-line answer.
+double foot_param(const Quad& q, double ar, double mr, double a_lim) {
+  double a = ar;
+  for (int it = 0; it < 8; ++it) {
+    const double m = q.at(a);
+    const double d1 = q.slope(a);
+    const double g = (a - ar) + (m - mr) * d1;
+    // Far from a tight curve the Hessian can lose positivity; the floor keeps steps sane.
+    const double hess = std::max(0.2, 1.0 + d1 * d1 + (m - mr) * 2.0 * q.c2);
+    const double step = g / hess;
+    a = std::clamp(a - step, -a_lim, a_lim);
+    if (std::abs(step) < 1e-7) break;
+  }
+  return a;
+}
+
+ObservationStatus status_of(Probe p) {
+  switch (p) {
+    case Probe::kOutside:
+      return ObservationStatus::kOutOfView;
+    case Probe::kNoTape:
+      return ObservationStatus::kNoPath;
+    default:
+      return ObservationStatus::kLowConfidence;
+  }
+}
+
+const char* reason_of(Probe p) {
+  switch (p) {
+    case Probe::kOutside:
+      return "the tape beside the reference point is outside the image";
+    case Probe::kNoTape:
+      return "no tape at the reference point (gap or tape end)";
+    case Probe::kBadWidth:
+      return "tape width at the reference point does not match";
+    default:
+      return "tape cross-section at the reference point is not bounded";
+  }
+}
+
+TapeEstimate failed(ObservationStatus s, std::string why) {
+  TapeEstimate e;
+  e.status = s;
+  e.reason = std::move(why);
+  return e;
+}
+
+}  // namespace
+
+TapeColour TapeColour::from_bgr(std::uint8_t b, std::uint8_t g, std::uint8_t r) {
+  cv::Mat px(1, 1, CV_8UC3, cv::Scalar(b, g, r));
+  cv::Mat hsv;
+  cv::Mat gray;
+  cv::cvtColor(px, hsv, cv::COLOR_BGR2HSV_FULL);
+  cv::cvtColor(px, gray, cv::COLOR_BGR2GRAY);
+  const cv::Vec3b v = hsv.at<cv::Vec3b>(0, 0);
+  TapeColour c;
+  c.hue_center_deg = v[0] * 360.0 / 256.0;
+  c.hue_halfwidth_deg = 20.0;
+  c.sat_min = v[1] / 2;
+  c.val_min = (v[2] * 3) / 10;
+  const int luma = gray.at<std::uint8_t>(0, 0);
+  c.gray_min = std::max(0, luma - 45);
+  c.gray_max = std::min(255, luma + 45);
+  return c;
+}
+
+TapeDetector::TapeDetector(const TapeParams& params) : params_(params) {
+  if (params_.open_px >= 3) {
+    kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(params_.open_px, params_.open_px));
+  }
+}
+
+TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, double h_m,
+                                  const TapePrior& prior) {
+  const TapeParams& p = params_;
+  if (image.empty() || (image.type() != CV_8UC3 && image.type() != CV_8UC1)) {
+    return failed(ObservationStatus::kBadFrame, "unsupported image type");
+  }
+  if (!std::isfinite(h_m) || h_m <= 0.0 || !(cam.fx_px > 0.0) || !(cam.fy_px > 0.0)) {
+    return failed(ObservationStatus::kNoCameraDistance, "camera distance or intrinsics not usable");
+  }
+
+  // --- Segmentation ---------------------------------------------------------------
+  if (image.type() == CV_8UC3) {
+    // The _FULL variant maps hue to 0..255, finer than 0..180 and without wrap surprises.
+    cv::cvtColor(image, hsv_, cv::COLOR_BGR2HSV_FULL);
+    const double lo_deg = p.colour.hue_center_deg - p.colour.hue_halfwidth_deg;
+    const double hi_deg = p.colour.hue_center_deg + p.colour.hue_halfwidth_deg;
+    const auto to_h = [](double deg) {
+      double d = std::fmod(deg, 360.0);
+      if (d < 0.0) d += 360.0;
+      return d * 256.0 / 360.0;
+    };
+    const double lo = to_h(lo_deg);
+    const double hi = to_h(hi_deg);
+    const cv::Scalar s_lo(0, p.colour.sat_min, p.colour.val_min);
+    if (lo <= hi) {
+      cv::inRange(hsv_, cv::Scalar(std::ceil(lo), p.colour.sat_min, p.colour.val_min),
+                  cv::Scalar(std::floor(hi), 255, 255), mask_);
+    } else {  // the window wraps through hue 0 (red)
+      cv::inRange(hsv_, cv::Scalar(std::ceil(lo), p.colour.sat_min, p.colour.val_min),
+                  cv::Scalar(255, 255, 255), mask_);
+      cv::inRange(hsv_, s_lo, cv::Scalar(std::floor(hi), 255, 255), mask2_);
+      cv::bitwise_or(mask_, mask2_, mask_);
+    }
+  } else {
+    cv::inRange(image, cv::Scalar(p.colour.gray_min), cv::Scalar(p.colour.gray_max), mask_);
+  }
+  if (!kernel_.empty()) cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, kernel_);
+
+  // --- Components: keep the tape-like ones, pick the nearest to the reference point --
+  const double px_per_m = cam.fx_px / h_m;
+  const double w_px = p.tape_width_m * px_per_m;
+  const double min_len_px = p.min_length_m * px_per_m;
+  std::vector<std::vector<cv::Point>> contours;
+  mask2_ = mask_.clone();  // findContours may modify its input on older OpenCV
+  cv::findContours(mask2_, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  const Vec2 ref_body = cam.offset_body_m;
+  const Pixel ref_px = geometry::project_body(cam, ref_body, h_m);
+  const cv::Point2f ref_pt(static_cast<float>(ref_px.u), static_cast<float>(ref_px.v));
+  int best = -1;
+  double best_dist = -1e18;
+  int rejected = 0;
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    const std::vector<cv::Point>& c = contours[i];
+    const double area = cv::contourArea(c);
+    if (area < 0.5 * w_px * min_len_px) {
+      if (area > 0.25 * w_px * w_px) ++rejected;
+      continue;
+    }
+    const double perim = cv::arcLength(c, true);
+    const double w_est = perim > 0.0 ? 2.0 * area / perim : 0.0;
+    const cv::RotatedRect rr = cv::minAreaRect(c);
+    const double long_side = std::max(rr.size.width, rr.size.height);
+    // Blobs (targets, reflections) are as wide as they are long; the tape is a strip.
+    if (w_est < 0.35 * w_px || w_est > 1.8 * w_px || long_side < min_len_px) {
+      ++rejected;
+      continue;
+    }
+    const double d = cv::pointPolygonTest(c, ref_pt, true);  // > 0 inside
+    if (d > best_dist) {
+      best_dist = d;
+      best = static_cast<int>(i);
+    }
+  }
+  if (best < 0) {
+    return failed(ObservationStatus::kNoPath,
+                  rejected > 0 ? "no tape-shaped region in view" : "no tape-coloured region in view");
+  }
+  sel_.create(mask_.size(), CV_8UC1);
+  sel_.setTo(0);
+  cv::drawContours(sel_, contours, best, cv::Scalar(255), cv::FILLED);
+  cv::bitwise_and(sel_, mask_, sel_);
+
+  // --- Initial frame from the component's moments near the reference point ---------
+  cv::Point2f seed = ref_pt;
+  if (best_dist < 0.0) {
+    double dmin = 1e18;
+    for (const cv::Point& q : contours[static_cast<std::size_t>(best)]) {
+      const double d = std::hypot(q.x - ref_px.u, q.y - ref_px.v);
+      if (d < dmin) {
+        dmin = d;
+        seed = cv::Point2f(static_cast<float>(q.x), static_cast<float>(q.y));
+      }
+    }
+  }
+  const int half = std::max(3, static_cast<int>(p.fit_half_length_m * px_per_m));
+  const cv::Rect roi =
+      cv::Rect(static_cast<int>(seed.x) - half, static_cast<int>(seed.y) - half, 2 * half + 1, 2 * half + 1) &
+      cv::Rect(0, 0, sel_.cols, sel_.rows);
+  if (roi.area() <= 0) return failed(ObservationStatus::kNoPath, "tape region empty");
+  const cv::Moments mo = cv::moments(sel_(roi), true);
+  if (mo.m00 < 1.0) return failed(ObservationStatus::kNoPath, "tape region empty");
+  const Pixel cpx{roi.x + mo.m10 / mo.m00, roi.y + mo.m01 / mo.m00};
+  const double phi = 0.5 * std::atan2(2.0 * mo.mu11, mo.mu20 - mo.mu02);
+  Frame fr;
+  fr.o = geometry::unproject_body(cam, cpx, h_m);
+  // Pixel direction (du, dv) -> body: du is +eta, dv is -xi (frames.hpp).
+  fr.t = unit({-std::sin(phi) / cam.fy_px, std::cos(phi) / cam.fx_px});
+  fr.n = left_of(fr.t);
+
+  // --- Local fit, re-centred on the foot of the reference point --------------------
+  const double A = p.fit_half_length_m;
+  const int K = std::max(1, static_cast<int>(std::lround(A / p.station_step_m)));
+  ProbeSetup ps{&sel_, &cam, h_m, 2.0 * p.tape_width_m, 0.5 / px_per_m, p.tape_width_m, p.width_tol};
+  std::vector<double> vals;
+  std::vector<std::uint8_t> inside;
+  std::vector<Profile> profiles;
+  std::vector<std::uint8_t> use;
+  const double weight_half = p.weighted_fit ? A + p.station_step_m : 0.0;
+  Quad q;
+  double a_star = 0.0;
+  double shift = 1e9;
+  Frame used = fr;
+  for (int it = 0; it < p.max_iterations; ++it) {
+    profiles.clear();
+    for (int k = -K; k <= K; ++k) profiles.push_back(probe(ps, fr, k * p.station_step_m, vals, inside));
+    use.assign(profiles.size(), 0);
+    std::size_t n_ok = 0;
+    std::array<int, 5> fails{};
+    for (std::size_t i = 0; i < profiles.size(); ++i) {
+      // Next to a tape end the profile may clip the end cap, which shifts its mid-point.
+      const bool by_end = (i > 0 && profiles[i - 1].result == Probe::kNoTape) ||
+                          (i + 1 < profiles.size() && profiles[i + 1].result == Probe::kNoTape);
+      if (profiles[i].result == Probe::kOk && !by_end) {
+        use[i] = 1;
+        ++n_ok;
+      } else {
+        ++fails[static_cast<std::size_t>(profiles[i].result)];
+      }
+    }
+    if (n_ok < static_cast<std::size_t>(p.min_samples)) {
+      const auto worst = static_cast<Probe>(std::max_element(fails.begin(), fails.end()) - fails.begin());
+      return failed(n_ok == 0 ? status_of(worst) : ObservationStatus::kLowConfidence,
+                    n_ok == 0 ? reason_of(worst) : "too few tape profiles for a fit");
+    }
+    if (!fit_quad(profiles, use, weight_half, q)) {
+      return failed(ObservationStatus::kLowConfidence, "centreline fit failed");
+    }
+    // One pass of outlier rejection: a profile cut by a neighbouring blob or a tag
+    // corner should not bend the fit.
+    double ss = 0.0;
+    for (std::size_t i = 0; i < profiles.size(); ++i) {
+      if (use[i]) ss += std::pow(profiles[i].mid - q.at(profiles[i].a), 2);
+    }
+    const double rms0 = std::sqrt(ss / static_cast<double>(n_ok));
+    const double gate = std::max(3.0 * rms0, 0.15 * p.tape_width_m);
+    bool dropped = false;
+    for (std::size_t i = 0; i < profiles.size(); ++i) {
+      if (use[i] && std::abs(profiles[i].mid - q.at(profiles[i].a)) > gate) {
+        use[i] = 0;
+        dropped = true;
+      }
+    }
+    if (dropped && !fit_quad(profiles, use, weight_half, q)) {
+      return failed(ObservationStatus::kLowConfidence, "centreline fit failed");
+    }
+    const Vec2 r = ref_body - fr.o;
+    a_star = foot_param(q, geometry::dot(r, fr.t), geometry::dot(r, fr.n), A);
+    used = fr;
+    const Vec2 foot = fr.o + a_star * fr.t + q.at(a_star) * fr.n;
+    shift = geometry::norm(foot - fr.o);
+    Frame next;
+    next.o = foot;
+    next.t = unit(fr.t + q.slope(a_star) * fr.n);
+    next.n = left_of(next.t);
+    fr = next;
+    if (shift < 1e-3) break;
+  }
+  if (shift > 0.01) return failed(ObservationStatus::kLowConfidence, "centreline fit did not settle");
+
+  // --- Is the tape really there at the foot? (gaps, tape ends, image border) -------
+  for (const Profile& pr : profiles) {
+    if (std::abs(pr.a - a_star) <= std::max(p.end_margin_m, 0.5 * p.station_step_m) &&
+        pr.result != Probe::kOk) {
+      return failed(status_of(pr.result), reason_of(pr.result));
+    }
+  }
+
+  const Vec2 foot = used.o + a_star * used.t + q.at(a_star) * used.n;
+  // A foot on the tape that is farther than the nearest tape pixel (plus half a width)
+  // is only a local minimum of the distance: the piece comes nearer at its end, so the
+  // path's closest point lies beyond that end, in a gap. Seen beside curves past a gap.
+  const double nearest_edge_m = std::max(0.0, -best_dist) / px_per_m;
+  if (geometry::norm(foot - ref_body) > nearest_edge_m + 0.5 * p.tape_width_m + p.end_margin_m) {
+    return failed(ObservationStatus::kNoPath, "tape ends before the reference point (gap or tape end)");
+  }
+
+  TapeEstimate e;
+  Vec2 tangent = unit(used.t + q.slope(a_star) * used.n);
+  const double d1 = q.slope(a_star);
+  double rho = 2.0 * q.c2 / std::pow(1.0 + d1 * d1, 1.5);
+  Vec2 want{1.0, 0.0};
+  if (prior.has_direction) want = {std::cos(prior.e3_rad), std::sin(prior.e3_rad)};
+  if (geometry::dot(tangent, want) < 0.0) {
+    // Travelled the other way, a curve bends to the other side.
+    tangent = -1.0 * tangent;
+    rho = -rho;
+  }
+  const Vec2 d = foot - ref_body;
+  e.e1_m = d.x;
+  e.e2_m = d.y;
+  e.e3_rad = geometry::wrap_pi(std::atan2(tangent.y, tangent.x));
+  e.rho_fit_1_m = rho;
+
+  std::vector<double> widths;
+  std::size_t n_in_view = 0;
+  double ss = 0.0;
+  for (std::size_t i = 0; i < profiles.size(); ++i) {
+    if (profiles[i].result != Probe::kOutside) ++n_in_view;
+    if (!use[i]) continue;
+    widths.push_back(profiles[i].width);
+    ss += std::pow(profiles[i].mid - q.at(profiles[i].a), 2);
+  }
+  e.samples = static_cast<int>(widths.size());
+  e.rms_m = std::sqrt(ss / static_cast<double>(std::max<std::size_t>(1, widths.size())));
+  std::nth_element(widths.begin(), widths.begin() + static_cast<std::ptrdiff_t>(widths.size() / 2),
+                   widths.end());
+  e.width_m = widths[widths.size() / 2];
+  const double coverage =
+      static_cast<double>(widths.size()) / static_cast<double>(std::max<std::size_t>(1, n_in_view));
+  const double q_fit = std::exp(-std::pow(e.rms_m / (0.1 * p.tape_width_m), 2));
+  const double q_width = std::clamp(1.0 - std::abs(e.width_m / p.tape_width_m - 1.0) / p.width_tol, 0.0, 1.0);
+  e.confidence = std::clamp(coverage * q_fit * q_width, 0.0, 1.0);
+  e.status = ObservationStatus::kOk;
+  return e;
+}
+
+}  // namespace cohelm::vision
