@@ -48,7 +48,7 @@ struct ControlParams {
   // --- stick map omega_d = h(phi_y) (README "Stick map") ---
   /// Lateral stick angle at which h reaches omega_max. Default 0.35, range (0, 1.5], rad.
   double phi_max_rad{0.35};
-  /// |phi_y| below this gives h = 0. Default 0.02, range [0, 0.5 phi_max), rad.
+  /// |phi_y| below this gives h = 0. Default 0.02, range [0, 0.5 phi_max], rad.
   double phi_deadband_rad{0.02};
   /// Fraction of the live travel rounded (quadratically) at each end of h; h is linear
   /// in between. Default 0.2, range [0.01, 0.5], 1.
