@@ -315,18 +315,18 @@ SurfaceRenderer::SurfaceRenderer(const scenario::Scenario& sc, const geometry::C
   draw_tags(sc, tf, texture_);
   wall_ = cv::Scalar(sc.colours.wall.b, sc.colours.wall.g, sc.colours.wall.r);
 
-  // Noise in 1/256 grey levels, clipped to int16 (+-127 grey levels: > 6 sigma up to sigma 20).
-  noise_q8_.resize(kNoiseSamples);
+  // Noise in whole grey levels (the output is whole grey levels anyway). Enough samples
+  // that per-row offsets into it do not visibly repeat, and more than a row needs.
+  noise_.resize(std::max(kNoiseSamples, static_cast<std::size_t>(cam.width_px) * 3 * 8));
   std::uint64_t rng = opt.texture_seed ^ 0x0A15Eull;
-  for (std::size_t i = 0; i < kNoiseSamples; i += 2) {
+  for (std::size_t i = 0; i + 1 < noise_.size(); i += 2) {
     // Box-Muller: two normals per pair of uniforms.
     const double u1 = std::max(uniform01(rng), 1e-300);
     const double u2 = uniform01(rng);
-    const double m = opt.noise_sigma * 256.0 * std::sqrt(-2.0 * std::log(u1));
-    noise_q8_[i] =
-        static_cast<std::int16_t>(std::clamp(std::lround(m * std::cos(2.0 * kPi * u2)), -32512L, 32512L));
-    noise_q8_[i + 1] =
-        static_cast<std::int16_t>(std::clamp(std::lround(m * std::sin(2.0 * kPi * u2)), -32512L, 32512L));
+    const double m = opt.noise_sigma * std::sqrt(-2.0 * std::log(u1));
+    noise_[i] = static_cast<std::int16_t>(std::clamp(std::lround(m * std::cos(2.0 * kPi * u2)), -255L, 255L));
+    noise_[i + 1] =
+        static_cast<std::int16_t>(std::clamp(std::lround(m * std::sin(2.0 * kPi * u2)), -255L, 255L));
   }
 }
 
@@ -355,7 +355,12 @@ void SurfaceRenderer::render(const geometry::Pose2& q, double h_m, std::uint64_t
                  wall_);
 
   // Optics blur the scene before the sensor adds its noise, so blur first.
-  if (opt_.blur_sigma_px > 0.0) cv::GaussianBlur(out, out, cv::Size(0, 0), opt_.blur_sigma_px);
+  // Kernel radius 2 sigma (OpenCV's default for 8 bit is 3 sigma): at the default 0.6 px a
+  // 3x3 kernel, which drops 0.5 % of the weight and costs half of a 5x5.
+  if (opt_.blur_sigma_px > 0.0) {
+    const int k = 2 * std::max(1, static_cast<int>(std::lround(2.0 * opt_.blur_sigma_px))) + 1;
+    cv::GaussianBlur(out, out, cv::Size(k, k), opt_.blur_sigma_px);
+  }
 
   std::uint64_t rng = seed * 0xD1B54A32D192ED03ull + 0x1234567ull;
   const double bv = opt_.brightness_variation;
@@ -364,25 +369,30 @@ void SurfaceRenderer::render(const geometry::Pose2& q, double h_m, std::uint64_t
   const double slope = 0.5 * bv * uniform01(rng) / std::hypot(0.5 * w, 0.5 * h);  // gain per px
   if (bv == 0.0 && opt_.noise_sigma == 0.0) return;
 
-  // gain(u, v) = g0 + gu (u - w/2) + gv (v - h/2), in 1/256: a column table plus a row term.
+  // gain(u, v) = g0 + gu (u - w/2) + gv (v - h/2) in 1/512: a column table plus a row term.
+  // The sample is scaled by 128 with a half-level bias, so the high 16 bits of the 16-bit
+  // product are p * gain rounded: one SIMD multiply per byte (this pass would otherwise
+  // cost as much as the warp).
   const double gu = slope * std::cos(dir), gv = slope * std::sin(dir);
   const int n = 3 * w;
-  std::vector<std::int32_t> col_gain(static_cast<std::size_t>(n));
+  std::vector<std::int16_t> col_gain(static_cast<std::size_t>(n));
   for (int u = 0; u < w; ++u) {
-    const auto g = static_cast<std::int32_t>(std::lround(256.0 * (g0 + gu * (u - 0.5 * w))));
+    const auto g = static_cast<std::int16_t>(std::lround(512.0 * (g0 + gu * (u - 0.5 * w))));
     for (int c = 0; c < 3; ++c) col_gain[static_cast<std::size_t>(3 * u + c)] = g;
   }
+  const std::size_t span = noise_.size() - static_cast<std::size_t>(n);
   for (int v = 0; v < h; ++v) {
-    const auto row_gain = static_cast<std::int32_t>(std::lround(256.0 * gv * (v - 0.5 * h)));
+    const auto row_gain = static_cast<std::int16_t>(std::lround(512.0 * gv * (v - 0.5 * h)));
     // A seeded offset per row into the pre-drawn noise (all zero when noise is off): rows
     // do not repeat each other.
-    const std::size_t off = splitmix64(rng) % (kNoiseSamples - static_cast<std::size_t>(n));
-    const std::int16_t* nz = noise_q8_.data() + off;
+    const std::int16_t* nz = noise_.data() + splitmix64(rng) % span;
+    const std::int16_t* cg = col_gain.data();
     std::uint8_t* p = out.ptr<std::uint8_t>(v);
-    const std::int32_t* cg = col_gain.data();
     for (int i = 0; i < n; ++i) {
-      const std::int32_t val = (p[i] * (cg[i] + row_gain) + nz[i] + 128) >> 8;
-      p[i] = static_cast<std::uint8_t>(std::clamp(val, 0, 255));
+      const auto a = static_cast<std::int16_t>((p[i] << 7) | 64);
+      const auto g = static_cast<std::int16_t>(cg[i] + row_gain);
+      const auto prod = static_cast<std::int16_t>((static_cast<std::int32_t>(a) * g) >> 16);
+      p[i] = static_cast<std::uint8_t>(std::clamp(prod + nz[i], 0, 255));
     }
   }
 }

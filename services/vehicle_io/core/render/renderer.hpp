@@ -28,11 +28,11 @@ struct RenderOptions {
   /// 1.8 mm, so 500 px/m (2 mm) is about one texel per pixel; memory grows with its square
   /// (5.4 x 2.7 m at 500 px/m: 11 MB).
   double texture_px_per_m = 500;
-  /// Standard deviation of the additive Gaussian sensor noise, grey levels (8 bit).
-  /// Default 2.0, range [0, 50]; 0 turns noise off.
+  /// Standard deviation of the additive Gaussian sensor noise, grey levels (8 bit), drawn
+  /// in whole grey levels. Default 2.0, range [0, 50]; 0 turns noise off.
   double noise_sigma = 2.0;
   /// Standard deviation of the Gaussian blur of the optics, image px. Default 0.6,
-  /// range [0, 5]; 0 turns blur off.
+  /// range [0, 5]; 0 turns blur off. Kernel radius max(1, round(2 sigma)) px.
   double blur_sigma_px = 0.6;
   /// Per-frame lighting variation, fraction of the brightness. Default 0.1, range [0, 0.5].
   /// Each frame draws a global gain in [1 - v, 1 + v] and a linear gradient that changes
@@ -83,7 +83,7 @@ class SurfaceRenderer {
   double y1_m_{0.0};  // world y of the texture's top edge
   // Unit Gaussian noise, pre-drawn: drawing fresh normals per pixel would cost more than
   // the warp itself. Frames pick seeded offsets into it.
-  std::vector<std::int16_t> noise_q8_;
+  std::vector<std::int16_t> noise_;
 };
 
 /// JPEG-encodes a CV_8UC3 (BGR) or CV_8UC1 image at quality 1..100 into out (cleared
