@@ -68,9 +68,10 @@ Qos make_qos(Profile p, const QosConfig& cfg) {
   return q;
 }
 
-Qos make_listener_qos(Profile p, const QosConfig& cfg) {
+Qos make_listener_qos(Profile p, const QosConfig& cfg, int32_t depth) {
   Qos q = new_qos();
   common(q.get(), p, cfg);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
   // No deadline and no lease requested: a reader that asks for nothing matches writers
   // that offer something.
   return q;

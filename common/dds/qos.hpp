@@ -37,7 +37,8 @@ Qos make_qos(Profile p, const QosConfig& cfg);
 
 /// A reader QoS of a profile that asks for no deadline and no liveliness lease, so it
 /// matches any writer of that profile (used by tools that only listen, e.g. cohelm-topic).
-Qos make_listener_qos(Profile p, const QosConfig& cfg);
+/// depth > 1 keeps that many samples per reader (a recorder that drains in bursts).
+Qos make_listener_qos(Profile p, const QosConfig& cfg, int32_t depth = 1);
 
 /// Seconds -> dds_duration_t (ns), saturating; non-positive or non-finite -> infinity.
 dds_duration_t to_duration(double seconds);

@@ -34,6 +34,20 @@ const Info* find(std::string_view name) {
   return nullptr;
 }
 
+std::string configured(const Names& n, std::string_view d) {
+  if (d == kCameraImage) return n.camera_image;
+  if (d == kVehicleState) return n.vehicle_state;
+  if (d == kVisionPath) return n.vision_path;
+  if (d == kOperatorInput) return n.operator_input;
+  if (d == kControlCommand) return n.control_command;
+  if (d == kControlGuidance) return n.control_guidance;
+  if (d == kControlStatus) return n.control_status;
+  if (d == kSimTruth) return n.sim_truth;
+  if (d == kMissionPath) return n.mission_path;
+  if (d == kTrialEvent) return n.trial_event;
+  return std::string(d);
+}
+
 void describe(config::Binder& b, Names& n) {
   const char* doc = "DDS topic name";
   b.text("topics.camera_image", n.camera_image, doc);

@@ -41,6 +41,10 @@ struct Names {
 /// Binds Names to the keys topics.<field>.
 void describe(config::Binder& b, Names& n);
 
+/// The configured name of a default topic (e.g. kControlCommand -> n.control_command);
+/// the default name itself when it is not one of the table's.
+std::string configured(const Names& n, std::string_view default_name);
+
 /// What is known of a default topic: its IDL type (as Reflect<T>::type_name) and profile.
 struct Info {
   std::string_view name;

@@ -144,11 +144,11 @@ struct ReaderEvents {
 template <class T>
 class Reader {
  public:
-  /// listener_qos: ask for no deadline/lease (match any writer); for tools.
+  /// listener_qos: ask for no deadline/lease (match any writer), keeping `depth` samples; for tools.
   Reader(const Participant& pp, const std::string& topic, Profile profile, const QosConfig& cfg,
-         bool listener_qos = false)
+         bool listener_qos = false, int32_t depth = 1)
       : topic_(pp, topic) {
-    Qos q = listener_qos ? make_listener_qos(profile, cfg) : make_qos(profile, cfg);
+    Qos q = listener_qos ? make_listener_qos(profile, cfg, depth) : make_qos(profile, cfg);
     e_ = Entity(check(dds_create_reader(pp.handle(), topic_.handle(), q.get(), nullptr), "dds_create_reader"));
     check(dds_set_status_mask(e_.handle(), DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_REQUESTED_DEADLINE_MISSED_STATUS |
                                                DDS_LIVELINESS_CHANGED_STATUS | DDS_SAMPLE_LOST_STATUS |

@@ -46,6 +46,7 @@ struct Args {
   std::string payload;
   double wait_match_s{3.0};
   double linger_s{0.5};
+  double delay_s{0.0};
 };
 
 /// Abbreviates long arrays for human output (every field is still named).
@@ -145,6 +146,9 @@ int pub(const dds::Participant& pp, const Args& a, dds::Profile prof) {
          std::chrono::duration<double>(Clock::now() - t0).count() < a.wait_match_s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  // Readers that the writer has matched may not have matched the writer yet (discovery is
+  // not symmetric); a short delay lets a keep-last-1 writer's first samples reach them.
+  std::this_thread::sleep_for(std::chrono::duration<double>(a.delay_s));
   const int count = a.count > 0 ? a.count : (a.rate_hz > 0 ? 0 : 1);
   const auto period = a.rate_hz > 0 ? std::chrono::duration<double>(1.0 / a.rate_hz) : std::chrono::duration<double>(0);
   auto next = Clock::now();
@@ -261,6 +265,7 @@ int main(int argc, char** argv) {
   c_pub->add_option("--rate", a.rate_hz, "publish repeatedly at HZ until Ctrl-C or --count");
   c_pub->add_option("--count", a.count, "number of samples");
   c_pub->add_option("--wait-match", a.wait_match_s, "wait up to S seconds for a reader before the first sample");
+  c_pub->add_option("--delay", a.delay_s, "wait S seconds after the first match before publishing");
   c_pub->add_option("--linger", a.linger_s, "keep the writer S seconds after the last sample");
   CLI11_PARSE(app, argc, argv);
 

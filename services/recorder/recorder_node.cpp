@@ -1,0 +1,404 @@
+#include "services/recorder/recorder_node.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "common/dds/csv.hpp"
+#include "common/dds/json.hpp"
+#include "common/dds/typed.hpp"
+#include "services/recorder/core/layout.hpp"
+
+#ifndef COHELM_VERSION
+#define COHELM_VERSION "unknown"
+#endif
+
+namespace cohelm::recorder {
+
+void describe(config::Binder& b, Config& c) {
+  b.text("record.output_dir", c.output_dir, "parent folder of recordings made without --out");
+  b.num("record.flush_period_s", c.flush_period_s, 0.05, 1.0, "s",
+        "files are flushed at least this often, so a crash loses at most this much");
+  b.flag("record.fsync", c.fsync, "also fdatasync on every flush, so a power loss loses at most a period");
+  b.integer("record.camera_every_n", c.camera_every_n, 0, 1000, "1",
+            "keep every n-th camera frame as a file (0: none, 1: all); every frame's metadata is kept");
+  dds::describe(b, c.qos);
+  dds::topics::describe(b, c.topics);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+using Cam = cohelm_camera_CameraImage;
+// Samples each reader keeps between drains: the loop drains at least twice per flush period,
+// so this covers 100 Hz topics with room to spare.
+constexpr int32_t kReaderDepth = 256;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void write_atomically(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text;
+  }
+  fs::rename(tmp, p);
+}
+
+class LogBase {
+ public:
+  virtual ~LogBase() = default;
+  virtual dds_entity_t condition() const = 0;
+  virtual void drain() = 0;
+  virtual void flush(bool sync) = 0;
+  virtual uint64_t count() const = 0;
+  virtual uint64_t errors() const = 0;
+  virtual const std::string& topic() const = 0;
+  virtual nlohmann::ordered_json last_json() const = 0;
+};
+
+template <class T>
+class TopicLog final : public LogBase {
+ public:
+  TopicLog(const dds::Participant& pp, const std::string& topic, dds::Profile prof, const Config& cfg,
+           const fs::path& dir)
+      : reader_(pp, topic, prof, cfg.qos, true, kReaderDepth), topic_(topic), dir_(dir), every_n_(cfg.camera_every_n) {
+    file_ = std::fopen((dir / csv_name(topic)).c_str(), "w");
+    if (file_ == nullptr) throw std::runtime_error("cannot write " + (dir / csv_name(topic)).string());
+    header_ = dds::csv::header<T>();
+    std::string line = "recv_ns";
+    for (const auto& h : header_) line += "," + h;
+    if constexpr (std::is_same_v<T, Cam>) {
+      data_col_ = static_cast<std::size_t>(std::find(header_.begin(), header_.end(), "data") - header_.begin());
+      fs::create_directories(dir / "camera_image");
+    }
+    std::fprintf(file_, "%s\n", line.c_str());
+  }
+  ~TopicLog() override {
+    if (file_ != nullptr) std::fclose(file_);
+  }
+  dds_entity_t condition() const override { return reader_.data_condition(); }
+  void drain() override {
+    reader_.take_each([&](const T& s, const dds_sample_info_t&) { write(s); });
+  }
+  void flush(bool sync) override {
+    std::fflush(file_);
+    if (sync) fdatasync(fileno(file_));
+  }
+  uint64_t count() const override { return count_; }
+  uint64_t errors() const override { return errors_; }
+  const std::string& topic() const override { return topic_; }
+  nlohmann::ordered_json last_json() const override { return last_; }
+
+ private:
+  void write(const T& s) {
+    const int64_t recv = dds::now_ns();
+    std::vector<std::string> cells;
+    if constexpr (std::is_same_v<T, Cam>) {
+      // Frames go to their own files; the row keeps the metadata and the file name.
+      std::string name;
+      if (keep_frame(count_, every_n_)) {
+        name = frame_name(s.seq, s.encoding == cohelm_camera_ENCODING_JPEG);
+        if (FILE* f = std::fopen((dir_ / name).c_str(), "wb")) {
+          if (std::fwrite(s.data._buffer, 1, s.data._length, f) != s.data._length) ++errors_;
+          std::fclose(f);
+        } else {
+          ++errors_;
+          name.clear();
+        }
+      }
+      Cam meta = s;
+      meta.data._length = 0;
+      meta.data._buffer = nullptr;
+      cells = dds::csv::row(meta);
+      cells[data_col_] = name;
+    } else {
+      cells = dds::csv::row(s);
+      if constexpr (std::is_same_v<T, cohelm_mission_PathMap>) last_ = dds::to_json(s);
+    }
+    std::string line = std::to_string(recv);
+    for (const auto& c : cells) {
+      line += ',';
+      line += c;
+    }
+    line += '\n';
+    if (std::fputs(line.c_str(), file_) < 0) ++errors_;
+    ++count_;
+  }
+
+  dds::Reader<T> reader_;
+  std::string topic_;
+  fs::path dir_;
+  int every_n_;
+  FILE* file_{nullptr};
+  std::vector<std::string> header_;
+  std::size_t data_col_{0};
+  uint64_t count_{0};
+  uint64_t errors_{0};
+  nlohmann::ordered_json last_;
+};
+
+template <class T>
+std::unique_ptr<LogBase> make_log(const dds::Participant& pp, const std::string& topic, dds::Profile prof,
+                                  const Config& cfg, const fs::path& dir) {
+  return std::make_unique<TopicLog<T>>(pp, topic, prof, cfg, dir);
+}
+
+using LogFactory = std::unique_ptr<LogBase> (*)(const dds::Participant&, const std::string&, dds::Profile,
+                                                const Config&, const fs::path&);
+
+LogFactory log_factory(std::string_view type_name) {
+#define COHELM_LOG_FACTORY(T) \
+  if (msgs::Reflect<T>::type_name == type_name) return &make_log<T>;
+  COHELM_FOR_EACH_TOPIC_TYPE(COHELM_LOG_FACTORY)
+#undef COHELM_LOG_FACTORY
+  return nullptr;
+}
+
+nlohmann::ordered_json base_meta(const Config& cfg, const Options& o) {
+  nlohmann::ordered_json m;
+  m["version"] = COHELM_VERSION;
+  m["started_unix_ns"] = dds::now_ns();
+  nlohmann::ordered_json ann = nlohmann::ordered_json::object();
+  for (const std::string& kv : o.meta) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw config::ConfigError("--meta " + kv + ": expected KEY=VALUE");
+    ann[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  m["annotations"] = ann;
+  nlohmann::ordered_json configs = nlohmann::ordered_json::object();
+  for (const std::string& kv : o.meta_configs) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw config::ConfigError("--meta-config " + kv + ": expected NAME=PATH");
+    const fs::path p = kv.substr(eq + 1);
+    if (!fs::exists(p)) throw config::ConfigError("--meta-config " + kv + ": no such file");
+    configs[kv.substr(0, eq)] = {{"path", p.string()}, {"yaml", read_text(p)}};
+  }
+  m["configs"] = configs;
+  m["recorder"] = {{"flush_period_s", cfg.flush_period_s}, {"camera_every_n", cfg.camera_every_n}};
+  return m;
+}
+
+}  // namespace
+
+int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
+  const fs::path dir = o.out.empty() ? fs::path(cfg.output_dir) / stamp_dir_name(dds::now_ns() / 1000000000LL) : fs::path(o.out);
+  fs::create_directories(dir);
+  nlohmann::ordered_json meta = base_meta(cfg, o);
+  std::vector<std::unique_ptr<LogBase>> logs;
+  std::size_t n = 0;
+  const dds::topics::Info* all = dds::topics::all(n);
+  dds::WaitSet ws(ctx.participant());
+  ws.attach(ctx.stop_condition(), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string topic = dds::topics::configured(cfg.topics, all[i].name);
+    LogFactory f = log_factory(all[i].type_name);
+    if (f == nullptr) throw std::logic_error("no reflected type for " + std::string(all[i].type_name));
+    logs.push_back(f(ctx.participant(), topic, all[i].profile, cfg, dir));
+    ws.attach(logs.back()->condition(), static_cast<dds_attach_t>(i + 1));
+  }
+  write_atomically(dir / "meta.json", meta.dump(2));
+  ctx.log().info("recording {} topics into {}", logs.size(), dir.string());
+  ctx.ready();
+
+  FlushClock flush(cfg.flush_period_s);
+  while (!ctx.stopping()) {
+    // Wake at least twice per flush period so that flushing does not wait for data.
+    ws.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(cfg.flush_period_s / 2)));
+    for (auto& l : logs) l->drain();
+    if (flush.due(runtime::mono_s())) {
+      for (auto& l : logs) l->flush(cfg.fsync);
+    }
+  }
+  for (auto& l : logs) {
+    l->drain();
+    l->flush(true);
+  }
+  nlohmann::ordered_json counts = nlohmann::ordered_json::object();
+  uint64_t errors = 0;
+  for (auto& l : logs) {
+    counts[l->topic()] = l->count();
+    errors += l->errors();
+    if (l->topic() == dds::topics::configured(cfg.topics, dds::topics::kMissionPath) && !l->last_json().is_null())
+      meta["scenario"] = l->last_json();
+  }
+  meta["stopped_unix_ns"] = dds::now_ns();
+  meta["samples"] = counts;
+  meta["write_errors"] = errors;
+  write_atomically(dir / "meta.json", meta.dump(2));
+  ctx.log().info("recording closed: {} write errors", errors);
+  return errors == 0 ? 0 : 1;
+}
+
+// ---------------------------------------------------------------- replay
+
+namespace {
+
+struct Event {
+  int64_t recv_ns;
+  std::size_t stream;
+  std::size_t index;
+};
+
+class StreamBase {
+ public:
+  virtual ~StreamBase() = default;
+  virtual std::size_t size() const = 0;
+  virtual int64_t recv_ns(std::size_t i) const = 0;
+  virtual bool publish(std::size_t i, int64_t now_ns) = 0;
+  virtual const std::string& topic() const = 0;
+};
+
+// Shifts every int64 field named *stamp_ns by delta, so that replayed samples are as
+// fresh relative to their publication as they were relative to their recording.
+struct StampShift {
+  int64_t delta;
+  template <class F>
+  void operator()(const char* name, F& f) {
+    if constexpr (std::is_same_v<F, int64_t>) {
+      const std::string_view n(name);
+      if (n.size() >= 8 && n.substr(n.size() - 8) == "stamp_ns") f += delta;
+    } else if constexpr (dds::Reflected<F>) {
+      msgs::Reflect<F>::fields(f, *this);
+    }
+  }
+};
+
+template <class T>
+class Stream final : public StreamBase {
+ public:
+  Stream(const dds::Participant& pp, const std::string& topic, dds::Profile prof, const Config& cfg,
+         const fs::path& csv_path, const fs::path& dir)
+      : topic_(topic), writer_(pp, topic, prof, cfg.qos) {
+    std::ifstream f(csv_path);
+    std::string line;
+    std::getline(f, line);  // header
+    std::vector<std::string> header;
+    dds::csv::split(line, header);
+    const std::vector<std::string> expect = dds::csv::header<T>();
+    if (header.size() != expect.size() + 1 || !std::equal(expect.begin(), expect.end(), header.begin() + 1))
+      throw std::runtime_error(csv_path.string() + ": columns do not match " + std::string(msgs::Reflect<T>::type_name));
+    std::size_t data_col = 0;
+    if constexpr (std::is_same_v<T, Cam>)
+      data_col = static_cast<std::size_t>(std::find(expect.begin(), expect.end(), "data") - expect.begin()) + 1;
+    std::vector<std::string> cells;
+    std::size_t lineno = 1;
+    while (std::getline(f, line)) {
+      ++lineno;
+      if (line.empty()) continue;
+      if (!dds::csv::split(line, cells) || cells.empty())
+        throw std::runtime_error(csv_path.string() + ":" + std::to_string(lineno) + ": malformed row");
+      std::string frame;
+      if constexpr (std::is_same_v<T, Cam>) {
+        frame = cells[data_col];
+        cells[data_col] = "[]";
+      }
+      Sample s;
+      s.recv_ns = std::stoll(cells[0]);
+      dds::csv::parse_row(cells, 1, s.value.get());
+      if constexpr (std::is_same_v<T, Cam>) {
+        if (frame.empty()) continue;  // this frame's bytes were not kept
+        std::ifstream ff(dir / frame, std::ios::binary);
+        std::vector<char> bytes((std::istreambuf_iterator<char>(ff)), std::istreambuf_iterator<char>());
+        auto& d = s.value->data;
+        d._buffer = static_cast<uint8_t*>(dds_alloc(bytes.size() + 1));
+        std::memcpy(d._buffer, bytes.data(), bytes.size());
+        d._length = d._maximum = static_cast<uint32_t>(bytes.size());
+        d._release = true;
+      }
+      samples_.push_back(std::move(s));
+    }
+  }
+  std::size_t size() const override { return samples_.size(); }
+  int64_t recv_ns(std::size_t i) const override { return samples_[i].recv_ns; }
+  bool publish(std::size_t i, int64_t now_ns) override {
+    Sample& s = samples_[i];
+    StampShift shift{now_ns - s.recv_ns};
+    msgs::Reflect<T>::fields(s.value.get(), shift);
+    const bool okw = writer_.write(s.value.get());
+    StampShift back{-(now_ns - s.recv_ns)};
+    msgs::Reflect<T>::fields(s.value.get(), back);
+    return okw;
+  }
+  const std::string& topic() const override { return topic_; }
+
+ private:
+  struct Sample {
+    int64_t recv_ns{0};
+    dds::Owned<T> value;
+  };
+  std::string topic_;
+  dds::Writer<T> writer_;
+  std::vector<Sample> samples_;
+};
+
+template <class T>
+std::unique_ptr<StreamBase> make_stream(const dds::Participant& pp, const std::string& topic, dds::Profile prof,
+                                        const Config& cfg, const fs::path& csv, const fs::path& dir) {
+  return std::make_unique<Stream<T>>(pp, topic, prof, cfg, csv, dir);
+}
+
+using StreamFactory = std::unique_ptr<StreamBase> (*)(const dds::Participant&, const std::string&, dds::Profile,
+                                                      const Config&, const fs::path&, const fs::path&);
+StreamFactory stream_factory(std::string_view type_name) {
+#define COHELM_STREAM_FACTORY(T) \
+  if (msgs::Reflect<T>::type_name == type_name) return &make_stream<T>;
+  COHELM_FOR_EACH_TOPIC_TYPE(COHELM_STREAM_FACTORY)
+#undef COHELM_STREAM_FACTORY
+  return nullptr;
+}
+
+}  // namespace
+
+int run_replay(runtime::Context& ctx, const Config& cfg, const Options& o) {
+  const fs::path dir = o.replay;
+  if (!fs::is_directory(dir)) throw config::ConfigError("--replay " + o.replay + ": not a folder");
+  std::vector<std::unique_ptr<StreamBase>> streams;
+  std::size_t n = 0;
+  const dds::topics::Info* all = dds::topics::all(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string topic = dds::topics::configured(cfg.topics, all[i].name);
+    if (!o.replay_topics.empty() &&
+        std::find(o.replay_topics.begin(), o.replay_topics.end(), topic) == o.replay_topics.end())
+      continue;
+    const fs::path csv = dir / csv_name(topic);
+    if (!fs::exists(csv)) continue;
+    streams.push_back(stream_factory(all[i].type_name)(ctx.participant(), topic, all[i].profile, cfg, csv, dir));
+    ctx.log().info("replay {}: {} samples", topic, streams.back()->size());
+  }
+  if (streams.empty()) throw config::ConfigError("--replay " + o.replay + ": no recorded topic to replay");
+  std::vector<Event> events;
+  for (std::size_t s = 0; s < streams.size(); ++s)
+    for (std::size_t i = 0; i < streams[s]->size(); ++i) events.push_back({streams[s]->recv_ns(i), s, i});
+  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.recv_ns < b.recv_ns; });
+  ctx.ready();
+  // Let readers discover the writers before the first sample.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const int64_t t0_rec = events.empty() ? 0 : events.front().recv_ns;
+  const int64_t t0 = runtime::mono_ns();
+  uint64_t failed = 0;
+  for (const Event& e : events) {
+    if (ctx.stopping()) break;
+    const auto due = t0 + static_cast<int64_t>(static_cast<double>(e.recv_ns - t0_rec) / o.rate_factor);
+    while (!ctx.stopping() && runtime::mono_ns() < due) {
+      const int64_t left = due - runtime::mono_ns();
+      std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<int64_t>(left, 50'000'000)));
+    }
+    if (!streams[e.stream]->publish(e.index, dds::now_ns())) ++failed;
+  }
+  ctx.log().info("replayed {} samples ({} failed)", events.size(), failed);
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace cohelm::recorder
