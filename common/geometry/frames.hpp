@@ -14,7 +14,11 @@
 // (paper eq. 3): [e1, e2]^T = R(theta)^T ([x_r, y_r] - [x, y]), e3 = wrap(theta_r - theta).
 //   e2 > 0: the path passes to the vehicle's LEFT.
 //   e3 > 0: the path heads counter-clockwise of the vehicle (turn left to align).
-// With the reference point at the closest point of the path, e1 = 0.
+// The reference robot of the paper is placed so that e1 = 0 (eq. 9 holds e1 = de1/dt = 0):
+// it is where the vehicle's LATERAL axis (the eta line through the vehicle's reference
+// point) crosses the path, NOT the closest point. There e2 = d / cos(e3) for a path at
+// perpendicular distance d. path_error() returns that point (path.hpp), and vision
+// measures the same one: where the tape crosses the image row through the reference point.
 //
 // Camera C: looks UP at the surface plane from the vehicle, optical axis +z. Image
 // top is the vehicle's forward direction. Pixel u grows to the image right, v down.

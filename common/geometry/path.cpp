@@ -139,9 +139,78 @@ Projection Path::project(Vec2 p, std::optional<double> s_hint, double tie_m) con
   return best;
 }
 
-PathError path_error(const Path& path, const Pose2& q, std::optional<double> s_hint) {
+std::vector<double> line_crossings(const Path& path, Vec2 p, Vec2 dir) {
+  // Crossings are the zeros of the path's offset across the line: n . (c(s) - p) = 0
+  // with n the line's normal.
+  const Vec2 n{-dir.y, dir.x};
+  std::vector<double> out;
+  for (const Segment& sg : path.segments()) {
+    const double L = sg.length_m;
+    const double k = sg.curvature_1_m;
+    if (std::abs(k) < kStraightCurvature) {
+      const Vec2 t{std::cos(sg.start.theta), std::sin(sg.start.theta)};
+      const double a = dot(n, sg.start.position() - p);
+      const double b = dot(n, t);
+      if (std::abs(b) < 1e-12) continue;  // parallel
+      const double u = -a / b;
+      if (u >= 0.0 && u <= L) out.push_back(sg.s0_m + u);
+      continue;
+    }
+    // Arc: c(s) = C + r (sin h, -cos h) with h = theta0 + k s, r = 1/k. The offset is
+    // n.(C - p) + r (n.x sin h - n.y cos h) = A + r R sin(h - phi).
+    const double r = 1.0 / k;
+    const Vec2 C = sg.start.position() + r * Vec2{-std::sin(sg.start.theta), std::cos(sg.start.theta)};
+    const double A = dot(n, C - p);
+    const double R = std::hypot(n.x, n.y);
+    const double phi = std::atan2(n.y, n.x);
+    const double x = -A / (r * R);
+    if (x < -1.0 || x > 1.0) continue;
+    const double base = std::asin(x);
+    for (double hs : {phi + base, phi + kPi - base}) {
+      // Solutions h = hs + 2 pi m; map to s = (h - theta0)/k within [0, L].
+      double sw = (hs - sg.start.theta) / k;
+      const double period = 2.0 * kPi / std::abs(k);
+      sw = std::fmod(sw, period);
+      if (sw < 0.0) sw += period;
+      for (; sw <= L + 1e-12; sw += period) {
+        if (sw >= -1e-12) out.push_back(sg.s0_m + std::clamp(sw, 0.0, L));
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  // A crossing exactly at a joint is reported by both segments.
+  out.erase(std::unique(out.begin(), out.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }), out.end());
+  return out;
+}
+
+PathError path_error(const Path& path, const Pose2& q, std::optional<double> s_hint, double max_lateral_m,
+                     double tie_m) {
   PathError pe;
-  pe.proj = path.project(q.position(), s_hint);
+  const Vec2 lateral{-std::sin(q.theta), std::cos(q.theta)};
+  std::optional<double> best_s;
+  double best_abs = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, double>> cands;  // (s, |e2|)
+  for (double s : line_crossings(path, q.position(), lateral)) {
+    const double e2 = std::abs(dot(path.pose_at(s).position() - q.position(), lateral));
+    if (e2 > max_lateral_m) continue;
+    cands.emplace_back(s, e2);
+    if (e2 < best_abs) {
+      best_abs = e2;
+      best_s = s;
+    }
+  }
+  if (best_s && s_hint) {
+    for (const auto& [s, e2] : cands) {
+      if (e2 <= best_abs + tie_m && std::abs(s - *s_hint) < std::abs(*best_s - *s_hint)) best_s = s;
+    }
+  }
+  if (best_s) {
+    const Pose2 ref = path.pose_at(*best_s);
+    pe.proj = {*best_s, ref, path.curvature_at(*best_s), norm(ref.position() - q.position()), path.segment_at(*best_s)};
+    pe.lateral = true;
+  } else {
+    pe.proj = path.project(q.position(), s_hint);
+  }
   pe.err = tracking_error(q, pe.proj.ref);
   return pe;
 }

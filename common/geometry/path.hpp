@@ -70,12 +70,21 @@ class Path {
   double length_{0.0};
 };
 
-/// Ground-truth errors of pose q to the path at its closest point (e1 ~ 0 unless the
-/// closest point is an end of the path).
+/// Ground-truth errors of pose q to the path at the paper's reference point: where the
+/// vehicle's lateral axis crosses the path (e1 = 0, frames.hpp). Among several crossings
+/// (a U path crosses the axis twice) the one with the smallest |e2| wins, unless another
+/// within tie_m of it is nearer in s to s_hint. When the axis does not cross the path
+/// within max_lateral_m, the closest point is used instead and `lateral` is false (then
+/// e1 != 0 in general).
 struct PathError {
   Projection proj;
   TrackingError err;
+  bool lateral{false};  ///< true when proj is the lateral-axis crossing
 };
-PathError path_error(const Path& path, const Pose2& q, std::optional<double> s_hint = std::nullopt);
+PathError path_error(const Path& path, const Pose2& q, std::optional<double> s_hint = std::nullopt,
+                     double max_lateral_m = 2.0, double tie_m = 0.05);
+
+/// All arc lengths where the line through p with direction dir (unit) crosses the path.
+std::vector<double> line_crossings(const Path& path, Vec2 p, Vec2 dir);
 
 }  // namespace cohelm::geometry

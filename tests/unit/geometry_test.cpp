@@ -17,12 +17,18 @@ TEST(Geometry, WrapPi) {
 TEST(Geometry, ErrorSignsOnAStraightPath) {
   // Path along +x from the origin. A vehicle below it (y < 0), heading +x, has the path
   // to its left: e2 > 0. A vehicle heading slightly right (theta < 0) must turn left: e3 > 0.
+  // The reference point is where the vehicle's lateral axis crosses the path (e1 = 0):
+  // e2 = d / cos(e3), not the perpendicular distance d.
   Path path({0, 0, 0}, {{10.0, 0.0}});
   PathError pe = path_error(path, {3.0, -0.2, -0.1});
-  EXPECT_NEAR(pe.proj.s_m, 3.0, 1e-12);
-  EXPECT_NEAR(pe.err.e2, 0.2 * std::cos(0.1), 1e-12);
-  EXPECT_NEAR(pe.err.e1, -0.2 * std::sin(0.1), 1e-12);
+  EXPECT_TRUE(pe.lateral);
+  EXPECT_NEAR(pe.proj.s_m, 3.0 + 0.2 * std::tan(0.1), 1e-12);
+  EXPECT_NEAR(pe.err.e2, 0.2 / std::cos(0.1), 1e-12);
+  EXPECT_NEAR(pe.err.e1, 0.0, 1e-12);
   EXPECT_NEAR(pe.err.e3, 0.1, 1e-12);
+  // The closest point is the other, perpendicular foot.
+  Projection c = path.project({3.0, -0.2});
+  EXPECT_NEAR(c.s_m, 3.0, 1e-12);
 }
 
 TEST(Geometry, ArcChainingAndCurvatureSign) {
@@ -90,4 +96,33 @@ TEST(Geometry, CameraLooksUpSoLeftIsImageRight) {
   double img_orient = (pb.u - pa.u) * (pc.v - pa.v) - (pb.v - pa.v) * (pc.u - pa.u);
   EXPECT_GT(map_orient, 0.0);
   EXPECT_GT(img_orient, 0.0);
+}
+
+TEST(Geometry, LateralReferenceHasZeroE1OnArcsAndPicksTheNearCrossing) {
+  // A U path: its lateral line crosses both legs; the nearer one must win.
+  Path path({0, 0, 0}, {{3.0, 0.0}, {kPi * 0.5, 2.0}, {3.0, 0.0}, {1.0, -1.3}});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> us(0.2, path.length() - 0.2), ud(-0.3, 0.3), ua(-0.7, 0.7);
+  int lateral = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Pose2 on = path.pose_at(us(rng));
+    const Vec2 off = rotate({0.0, ud(rng)}, on.theta);
+    const Pose2 q{on.x + off.x, on.y + off.y, wrap_pi(on.theta + ua(rng))};
+    const PathError pe = path_error(path, q);
+    if (!pe.lateral) continue;
+    ++lateral;
+    ASSERT_NEAR(pe.err.e1, 0.0, 1e-9);
+    // No crossing of the lateral axis is nearer than the one chosen (brute force in s).
+    double best = 1e9;
+    const Vec2 fwd{std::cos(q.theta), std::sin(q.theta)};
+    double prev = dot(path.pose_at(0).position() - q.position(), fwd);
+    for (double s = 1e-4; s <= path.length(); s += 1e-4) {
+      const Vec2 d = path.pose_at(s).position() - q.position();
+      const double f = dot(d, fwd);
+      if ((f > 0) != (prev > 0)) best = std::min(best, std::abs(cross(fwd, d)));
+      prev = f;
+    }
+    EXPECT_NEAR(std::abs(pe.err.e2), best, 2e-3);
+  }
+  EXPECT_GT(lateral, 390);
 }
