@@ -4,5 +4,8 @@ cohelm_library(vehicle_io_sim_core
     hydrodynamics.cpp
     current.cpp
     thrusters.cpp
+    velocity_controller.cpp
+    command_gate.cpp
+    sim_vehicle.cpp
   PUBLIC_LIBS cohelm_geometry
   PRIVATE_LIBS Eigen3::Eigen)

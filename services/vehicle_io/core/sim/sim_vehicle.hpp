@@ -1,0 +1,76 @@
+// The simulated vehicle: rigid-body model + thrust allocation + thruster lag + onboard
+// velocity controller + water current, advanced together at a fixed internal step.
+// The command gate (command_gate.hpp) sits in front of it in the node.
+//
+// Each internal step of h = dt / ceil(dt * integration_rate_hz) <= 1/integration_rate_hz:
+//   tau_d = controller(setpoint, nu); allocation = allocate(tau_d); thrusters lag toward
+//   the allocation; the model integrates (RK4) under the thrusters' force and the current;
+//   the current advances.
+// Disarmed: thrust commands are zero and the controller is reset (a passive hull).
+//
+// Pure and deterministic for a given CurrentParams::seed; a value type, thread-compatible.
+#pragma once
+
+#include "common/geometry/se2.hpp"
+#include "services/vehicle_io/core/sim/current.hpp"
+#include "services/vehicle_io/core/sim/hydrodynamics.hpp"
+#include "services/vehicle_io/core/sim/thrusters.hpp"
+#include "services/vehicle_io/core/sim/types.hpp"
+#include "services/vehicle_io/core/sim/velocity_controller.hpp"
+
+namespace cohelm::vehicle_io::sim {
+
+struct SimVehicleParams {
+  HydroParams hydro{};                    ///< the simulated hull; the controller's model too
+  ThrusterParams thrusters{};             ///< layout, limits, lag
+  VelocityControllerParams controller{};  ///< gains
+  CurrentParams current{};                ///< water current (default none)
+  double integration_rate_hz{500.0};      ///< largest internal step 1/rate, default 500, [200, 10000], Hz
+};
+
+class SimVehicle {
+ public:
+  /// Throws std::invalid_argument when integration_rate_hz is outside [200, 10000] or the
+  /// thruster layout is invalid (see ThrustAllocator).
+  explicit SimVehicle(const SimVehicleParams& params = {}, const geometry::Pose2& start = {});
+
+  /// The body-velocity setpoint held until the next call (u forward, v left, r CCW).
+  void set_setpoint(const BodyVelocity& setpoint) { setpoint_ = setpoint; }
+  /// Disarming zeroes the thrust commands (the thrusters spin down with their lag).
+  void set_armed(bool armed);
+
+  /// Advances by dt_s in equal internal steps of at most 1/integration_rate_hz. A dt_s that
+  /// is not positive and finite does nothing.
+  void step(double dt_s);
+
+  geometry::Pose2 pose() const { return model_.state().pose; }
+  BodyVelocity body_velocity() const { return model_.state().nu; }
+  /// Present thruster forces, N (front-right, front-left, rear-right, rear-left).
+  const Thrusts& thrusts() const { return bank_.thrust(); }
+  /// The last allocation (commands to the thrusters before their lag, achieved force).
+  const Allocation& allocation() const { return allocation_; }
+  /// The force the thrusters exert now, [N, N, N m].
+  Tau thruster_force() const { return allocator_.force(bank_.thrust()); }
+  /// The water current now, world frame, m/s.
+  geometry::Vec2 current() const { return current_.velocity(); }
+  /// Simulated time since construction, s.
+  double time_s() const { return time_s_; }
+  bool armed() const { return armed_; }
+  const SimVehicleParams& params() const { return params_; }
+
+ private:
+  void substep(double h);
+
+  SimVehicleParams params_;
+  RigidBodyModel model_;
+  ThrustAllocator allocator_;
+  ThrusterBank bank_;
+  VelocityController controller_;
+  WaterCurrent current_;
+  BodyVelocity setpoint_{};
+  Allocation allocation_{};
+  bool armed_{true};
+  double time_s_{0.0};
+};
+
+}  // namespace cohelm::vehicle_io::sim
