@@ -145,6 +145,9 @@ TEST(Render, DetectedTagCornersLandOnTheProjectedWorldCorners) {
     }
   }
   EXPECT_EQ(frames, 16);
+  // 1 px is the contract; we measure 0.25 px. A half-texel slip of the texture grid
+  // (0.55 px) would already show here.
+  EXPECT_LT(worst_px, 0.5);
   std::printf("tag corners vs project_world over %d frames: worst %.3f px\n", frames, worst_px);
 }
 
@@ -211,46 +214,69 @@ TEST(Render, PointLeftOfTheVehicleAppearsInTheImageRightHalf) {
   }
 }
 
-TEST(Render, TapeEdgesAndGapsAreWhereProjectWorldSays) {
-  const auto sc = scenario::load_scenario(kDeploy + "straight.yaml");  // y = 1.35 along +x, gap [2.0, 2.3)
-  const auto cam = default_camera();
-  const SurfaceRenderer r(sc, cam, clean_options());
-  cv::Mat frame;
-  // Off the path and turned nearly across it, so that the gap is in view.
-  const Pose2 q{2.65, 1.35 - 0.15, 1.2};
-  const double hw = 0.5 * sc.tape_width_m;
-  const double bg_b = sc.colours.background.b, tape_b = sc.colours.tape.b;
-  double worst_m = 0.0;
-  r.render(q, kDepth_m, 1, frame);
-  for (double s : {1.75, 1.9, 2.4, 2.55}) {
-    // Walk across the tape in 0.1 mm steps and find where the blue channel crosses the
-    // midpoint between tape and background: the rendered edges.
-    std::vector<double> crossings;
-    double prev = 0.0;
-    for (int i = -600; i <= 600; ++i) {
-      const double lat = i * 1e-4;
-      const Pose2 p = sc.path.pose_at(s);
-      const double b = sample(frame, geometry::project_world(cam, q, {p.x, p.y + lat}, kDepth_m), 0);
-      ASSERT_FALSE(std::isnan(b)) << "s " << s << " out of view";
-      const double level = b - 0.5 * (bg_b + tape_b);
-      if (i > -600 && (level < 0) != (prev < 0)) crossings.push_back(lat - 1e-4 * level / (level - prev));
-      prev = level;
-    }
-    ASSERT_EQ(crossings.size(), 2u) << "s " << s;
-    EXPECT_NEAR(crossings[0], -hw, 1e-3) << "s " << s;  // 1 mm = 0.55 px at this depth
-    EXPECT_NEAR(crossings[1], hw, 1e-3) << "s " << s;
-    worst_m = std::max({worst_m, std::abs(crossings[0] + hw), std::abs(crossings[1] - hw)});
+// Walks across the tape at arc length s along the path normal in 0.1 mm steps and returns
+// the lateral offsets (m, + left) where the blue channel crosses the midpoint between tape
+// and background: the rendered edges. Empty if the walk leaves the image.
+std::vector<double> tape_edges(const scenario::Scenario& sc, const geometry::CameraModel& cam, const Pose2& q,
+                               const cv::Mat& frame, double s) {
+  const Pose2 p = sc.path.pose_at(s);
+  const Vec2 normal{-std::sin(p.theta), std::cos(p.theta)};
+  const double mid = 0.5 * (sc.colours.background.b + sc.colours.tape.b);
+  std::vector<double> crossings;
+  double prev = 0.0;
+  for (int i = -600; i <= 600; ++i) {
+    const double lat = i * 1e-4;
+    const double b = sample(frame, geometry::project_world(cam, q, p.position() + lat * normal, kDepth_m), 0);
+    if (std::isnan(b)) return {};
+    const double level = b - mid;
+    if (i > -600 && (level < 0) != (prev < 0)) crossings.push_back(lat - 1e-4 * level / (level - prev));
+    prev = level;
   }
-  // The gap: background on the centreline inside it, tape just outside its ends.
-  auto blue_at = [&](double s) {
-    return sample(frame, geometry::project_world(cam, q, sc.path.pose_at(s).position(), kDepth_m), 0);
+  return crossings;
+}
+
+TEST(Render, TapeEdgesAndGapsAreWhereProjectWorldSays) {
+  const auto cam = default_camera();
+  double worst_m = 0.0;
+  // A straight seen off the path and turned nearly across it (so that its gap is in
+  // view), and the first curve of u_path seen from a turned vehicle.
+  const auto straight = scenario::load_scenario(kDeploy + "straight.yaml");  // y = 1.35, gap [2.0, 2.3)
+  struct View {
+    const scenario::Scenario* sc;
+    Pose2 q;
+    std::vector<double> s;
   };
-  EXPECT_NEAR(blue_at(2.15), bg_b, 0.15 * bg_b);
-  EXPECT_NEAR(blue_at(2.0 + 0.01), bg_b, 0.15 * bg_b);
-  EXPECT_NEAR(blue_at(2.3 - 0.01), bg_b, 0.15 * bg_b);
-  EXPECT_NEAR(blue_at(2.0 - 0.01), tape_b, 5.0);
-  EXPECT_NEAR(blue_at(2.3 + 0.01), tape_b, 5.0);
-  std::printf("tape edge vs project_world: worst %.2f mm\n", worst_m * 1e3);
+  const Pose2 on_curve = u_path().path.pose_at(3.95);
+  const View views[] = {
+      {&straight, {2.65, 1.35 - 0.15, 1.2}, {1.75, 1.9, 2.4, 2.55}},
+      {&u_path(), {on_curve.x + 0.05, on_curve.y, on_curve.theta + 0.4}, {3.7, 3.85, 3.95, 4.1, 4.2}}};
+  cv::Mat frame;
+  for (const View& view : views) {
+    const SurfaceRenderer r(*view.sc, cam, clean_options());
+    r.render(view.q, kDepth_m, 1, frame);
+    const double hw = 0.5 * view.sc->tape_width_m;
+    for (double s : view.s) {
+      const auto e = tape_edges(*view.sc, cam, view.q, frame, s);
+      ASSERT_EQ(e.size(), 2u) << view.sc->name << " s " << s;
+      // 0.5 mm = 0.27 px at this depth; a half-texel slip of the texture grid is 1 mm.
+      EXPECT_NEAR(e[0], -hw, 5e-4) << view.sc->name << " s " << s;
+      EXPECT_NEAR(e[1], hw, 5e-4) << view.sc->name << " s " << s;
+      worst_m = std::max({worst_m, std::abs(e[0] + hw), std::abs(e[1] - hw)});
+    }
+    if (view.sc != &straight) continue;
+    // The gap: background on the centreline inside it, tape just outside its ends.
+    const double bg_b = straight.colours.background.b, tape_b = straight.colours.tape.b;
+    auto blue_at = [&](double s) {
+      return sample(frame,
+                    geometry::project_world(cam, view.q, straight.path.pose_at(s).position(), kDepth_m), 0);
+    };
+    EXPECT_NEAR(blue_at(2.15), bg_b, 0.15 * bg_b);
+    EXPECT_NEAR(blue_at(2.0 + 0.01), bg_b, 0.15 * bg_b);
+    EXPECT_NEAR(blue_at(2.3 - 0.01), bg_b, 0.15 * bg_b);
+    EXPECT_NEAR(blue_at(2.0 - 0.01), tape_b, 5.0);
+    EXPECT_NEAR(blue_at(2.3 + 0.01), tape_b, 5.0);
+  }
+  std::printf("tape edges vs project_world (straight and arc): worst %.2f mm\n", worst_m * 1e3);
 }
 
 TEST(Render, OutsideThePoolIsWall) {

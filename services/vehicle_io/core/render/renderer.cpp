@@ -21,8 +21,8 @@ namespace {
 using geometry::kPi;
 using geometry::Vec2;
 
-// Portable, seedable randomness: the standard distributions differ between library
-// implementations, so the frames would not be reproducible across toolchains.
+// Seedable randomness with a fixed algorithm: the std:: distributions are
+// implementation-defined, so frames drawn with them could change with the toolchain.
 std::uint64_t splitmix64(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
