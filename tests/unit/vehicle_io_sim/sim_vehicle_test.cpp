@@ -57,7 +57,7 @@ TEST(SimVehicle, MovesInTheWorldAsFramesSay) {
   run(fwd, 5.0);
   EXPECT_NEAR(fwd.body_velocity().u_m_s, 0.3, 1e-3);
   EXPECT_NEAR(fwd.pose().x, 0.0, 1e-6);
-  // 5 s at 0.3 m/s less the lag of the 0.3 s rise (~0.1 s * 0.3 m/s ... measured 1.455 m).
+  // 5 s at 0.3 m/s less about 0.15 s of travel lost while rising (measured 1.455 m).
   EXPECT_NEAR(fwd.pose().y, 0.3 * 5.0 - 0.3 * 0.15, 0.01);
   // Heading +x: sway to the left moves +y.
   SimVehicle left;
