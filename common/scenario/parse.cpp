@@ -6,7 +6,6 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
-#include <map>
 #include <sstream>
 #include <string>
 
@@ -39,6 +38,11 @@ std::string fmt(double v) {
 std::string join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
+std::string comma_list(std::initializer_list<const char*> items) {
+  std::string list;
+  for (const char* a : items) list += (list.empty() ? "" : ", ") + std::string(a);
+  return list;
+}
 std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 // Reads typed values out of YAML nodes, failing with the file, the key path and the line.
@@ -62,11 +66,7 @@ class Reader {
     for (const auto& kv : n) {
       const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
       const bool ok = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; });
-      if (!ok) {
-        std::string list;
-        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(join(path, k), "unknown key (allowed: " + list + ")", kv.first);
-      }
+      if (!ok) fail(join(path, k), "unknown key (allowed: " + comma_list(allowed) + ")", kv.first);
     }
   }
 
@@ -136,9 +136,7 @@ class Reader {
     for (const char* o : options) {
       if (s == o) return s;
     }
-    std::string list;
-    for (const char* o : options) list += (list.empty() ? "" : ", ") + std::string(o);
-    fail(join(path, key), "'" + s + "' is not one of: " + list, map[key]);
+    fail(join(path, key), "'" + s + "' is not one of: " + comma_list(options), map[key]);
   }
 
   Pose2 pose(const YAML::Node& n, const std::string& path) const {
