@@ -1,0 +1,13 @@
+# The pure core of the haptic console: stick model, haptic controller, stick maps, the
+# simulated operator and its population. No DDS, no logging, no clock.
+cohelm_library(haptic_console_core
+  SOURCES
+    yaw_map.cpp
+    speed_map.cpp
+    stick_model.cpp
+    haptic_controller.cpp
+    console.cpp
+    arm.cpp
+    sim_operator.cpp
+    population.cpp
+  PUBLIC_LIBS cohelm_geometry)
