@@ -7,9 +7,12 @@
 // (lambda_f / lambda_n the bearings of a far aim point and a near point of the visible
 // tape, K the crossover gain, rho the curvature it sees, a its attention), then wants the
 // stick angle h^-1(omega) through a neuromuscular lag, and pushes the stick there through
-// its arm impedance (arm.hpp). In MC it steers alone. In CC it lets the guidance work
-// (compliant arm) and engages when it disagrees strongly for a while or when the
-// assistance is off (gaps); after a long disagreement it holds the assistance-off button.
+// its arm impedance (arm.hpp). In MC (and in CC while the assistance is off, e.g. in gaps)
+// it steers alone with that law, arm engaged. While the assistance acts it wants only the
+// camera aligned with the tape (omega = a (K psi + k_ff V rho), psi the tape's direction
+// in the image: the system slides it onto the path) and lets the guidance work (compliant
+// arm); it engages when it disagrees strongly for a while, and after a long disagreement
+// it holds the assistance-off button.
 // When a target comes into view it glances at it: attention drops (lower gain) and its
 // percept goes stale (the delay grows at a bounded rate), then it judges the target's slit
 // count, right with probability p_correct. It sets its speed from a cruise speed, slower in
