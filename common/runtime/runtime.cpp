@@ -31,7 +31,11 @@ void Context::request_stop() {
 void Context::ready() {
   if (ready_logged_) return;
   ready_logged_ = true;
-  log_->info("ready (domain {})", pp_.domain());
+  if (pp_.domain() == DDS_DOMAIN_DEFAULT) {
+    log_->info("ready (default domain)");
+  } else {
+    log_->info("ready (domain {})", pp_.domain());
+  }
   log_->flush();
 }
 

@@ -1,0 +1,215 @@
+#include "services/trial/core/lockstep.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "services/control/core/control_core.hpp"
+
+namespace cohelm::trial {
+namespace {
+
+namespace hc = cohelm::haptic_console;
+namespace vs = cohelm::vehicle_io::sim;
+
+constexpr std::int64_t kTickNs = 1'000'000;  // 1 kHz base clock
+constexpr double kTickS = 1e-3;
+constexpr int kOperatorSampleTicks = 10;     // operator/input at 100 Hz
+constexpr int kTruthTicks = 10;              // sim/truth at 100 Hz
+
+hc::AssistReason to_hc(control::AssistReason r) {
+  // Same order in both (both mirror control.idl).
+  return static_cast<hc::AssistReason>(static_cast<int>(r));
+}
+
+}  // namespace
+
+hc::OperatorWorld operator_world(const scenario::Scenario& sc) {
+  hc::OperatorWorld w;
+  w.path = sc.path;
+  for (const auto& g : sc.gaps) w.gaps.push_back({g.s_start_m, g.s_end_m});
+  for (const auto& t : sc.targets) w.targets.push_back({t.center, t.radius_m, t.slits});
+  return w;
+}
+
+vision::TagTable tag_table(const scenario::Scenario& sc) {
+  vision::TagTable t;
+  for (const auto& tag : sc.tags) t.tags.push_back({tag.id, tag.curvature_after_1_m});
+  return t;
+}
+
+geometry::CameraModel camera_model(const CameraSetup& c) {
+  return geometry::CameraModel::from_fov(c.width_px, c.height_px, c.hfov_rad);
+}
+
+TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scenario& sc, const ScheduledTrial& trial,
+                                const hc::OperatorParams& op_params, const vehicle_io::SurfaceRenderer* shared) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  TrialOutcome out;
+  out.trial = trial;
+  out.targets_total = static_cast<int>(sc.targets.size());
+
+  const geometry::CameraModel cam = camera_model(cfg.camera);
+  std::unique_ptr<vehicle_io::SurfaceRenderer> own;
+  if (cfg.vision_in_loop && shared == nullptr) {
+    own = std::make_unique<vehicle_io::SurfaceRenderer>(sc, cam, cfg.render);
+    shared = own.get();
+  }
+  vision::VisionPipeline vision(cfg.vision);
+  const vision::TagTable tags = tag_table(sc);
+  control::ControlParams cp = cfg.control;
+  cp.initial_mode = trial.mode == TrialMode::kCc ? control::Mode::kCc : control::Mode::kMc;
+  control::ControlCore ctl(cp);
+  hc::SimConsole console(cfg.console);
+  hc::OperatorParams opp = op_params;
+  opp.noise_seed = mix_seed(trial.seed, 11);
+  hc::SimOperator op(opp, operator_world(sc), console.yaw_map(), console.speed_map());
+  vs::SimVehicleParams vp = cfg.vehicle;
+  vp.current.seed = mix_seed(trial.seed, 12);
+  vs::SimVehicle vehicle(vp, sc.vehicle_start);
+  vs::CommandGate gate(cfg.gate);
+
+  const control::ModeRequest mode_req = trial.mode == TrialMode::kCc ? control::ModeRequest::kCc : control::ModeRequest::kMc;
+  const std::int64_t control_ticks = std::max<std::int64_t>(1, std::llround(1000.0 / cfg.control_rate_hz));
+  const std::int64_t series_ticks = std::max<std::int64_t>(1, std::llround(1000.0 / cfg.series_rate_hz));
+  const double frame_period_s = 1.0 / cfg.camera.rate_hz;
+
+  MetricsAccumulator metrics(cfg.metrics);
+  metrics.start(0.0);
+  control::ControlInputs cin;
+  std::optional<control::PathSample> pending_obs;  // from a frame, for the next control tick
+  std::optional<hc::GuidanceSample> guidance;
+  control::ControlOutputs cout{};
+  hc::ConsoleOutputs con{};
+  hc::OperatorOutputs opo{};
+  std::optional<double> s_hint;
+  scenario::Truth truth = sc.truth(vehicle.pose());
+  bool last_vis_valid = false;
+  double last_vis_e2 = 0.0, last_vis_e3 = 0.0;
+  std::uint64_t frame_index = 0;
+  double next_frame_s = 0.0;
+  cv::Mat img;
+  std::vector<std::uint8_t> jpeg;
+
+  const std::int64_t max_ticks = static_cast<std::int64_t>(std::ceil(cfg.time_limit_s * 1000.0));
+  bool goal = false;
+  std::int64_t k = 0;
+  for (; k <= max_ticks && !goal; ++k) {
+    const double t = static_cast<double>(k) * kTickS;
+    const std::int64_t t_ns = k * kTickNs;
+
+    // 1. camera and vision
+    if (t + 1e-9 >= next_frame_s) {
+      next_frame_s += frame_period_s;
+      control::PathSample ps;
+      ps.stamp_ns = t_ns;
+      if (cfg.vision_in_loop) {
+        shared->render(vehicle.pose(), cfg.camera.distance_m, mix_seed(trial.seed, frame_index), img);
+        vision::Observation ob;
+        if (cfg.camera.jpeg) {
+          vehicle_io::encode_jpeg(img, cfg.camera.jpeg_quality, jpeg);
+          ob = vision.process({jpeg, vision::Encoding::kJpeg, 0, 0}, cam, cfg.camera.distance_m, tags, t_ns);
+        } else {
+          const std::span<const std::uint8_t> raw(img.data, img.total() * img.elemSize());
+          ob = vision.process({raw, vision::Encoding::kBgr8, img.cols, img.rows}, cam, cfg.camera.distance_m, tags, t_ns);
+        }
+        ps.valid = ob.valid;
+        ps.e2_m = ob.e2_m;
+        ps.e3_rad = ob.e3_rad;
+        ps.rho_1_m = ob.rho_1_m;
+      } else {
+        // An ideal sensor: the truth at the reference point, invalid in gaps.
+        ps.valid = !truth.in_gap;
+        ps.e2_m = truth.e2_m;
+        ps.e3_rad = truth.e3_rad;
+        ps.rho_1_m = truth.rho_1_m;
+      }
+      last_vis_valid = ps.valid;
+      last_vis_e2 = ps.e2_m;
+      last_vis_e3 = ps.e3_rad;
+      metrics.add_vision(t, ps.valid, ps.e2_m, ps.e3_rad);
+      pending_obs = ps;
+      ++frame_index;
+    }
+
+    // 2. control
+    if (k % control_ticks == 0) {
+      if (pending_obs) {
+        cin.path = *pending_obs;
+        pending_obs.reset();
+      }
+      cin.vehicle = control::VehicleSample{t_ns};
+      cout = ctl.step(cin, t_ns);
+      const vs::BodyVelocity cmd{cout.command.v_xi_m_s, cout.command.v_eta_m_s, cout.command.omega_rad_s};
+      gate.submit(cmd, t);
+      guidance = hc::GuidanceSample{t, cout.guidance.phi_d_rad, cout.guidance.kp_n_rad, cout.guidance.kd_n_s_rad,
+                                    cout.guidance.active, cout.guidance.blend};
+      metrics.add_status(t, cout.status.assist_active);
+    }
+
+    // 3. operator and console
+    hc::OperatorInputs oin;
+    oin.t_s = t;
+    oin.pose = vehicle.pose();
+    const vs::BodyVelocity nu = vehicle.body_velocity();
+    oin.velocity_body_m_s = {nu.u_m_s, nu.v_m_s};
+    oin.yaw_rate_rad_s = nu.r_rad_s;
+    oin.stick = console.stick();
+    oin.assist.mode = cout.status.mode == control::Mode::kCc ? hc::ControlMode::kCooperative : hc::ControlMode::kManual;
+    oin.assist.active = cout.guidance.active;
+    oin.assist.reason = to_hc(cout.status.reason);
+    oin.assist.phi_d_rad = cout.guidance.phi_d_rad;
+    opo = op.step(kTickS, oin);
+    hc::ConsoleInputs cin_con;
+    cin_con.t_s = t;
+    cin_con.guidance = guidance;
+    cin_con.hand_force_n = opo.hand_force_n;
+    cin_con.hand_inertia_kg_m2 = opo.hand_inertia_kg_m2;
+    cin_con.stick_x = opo.stick_x;
+    cin_con.assist_off = opo.assist_off;
+    con = console.step(kTickS, cin_con);
+    if (k % kOperatorSampleTicks == 0) {
+      control::OperatorSample os;
+      os.stamp_ns = t_ns;
+      os.stick_x = con.stick_x;
+      os.phi_y_rad = con.stick.phi_rad;
+      os.speed_m_s = con.speed_m_s;
+      os.assist_off = con.assist_off;
+      os.mode_request = mode_req;
+      os.device_ok = con.device_ok;
+      cin.op = os;
+    }
+
+    // 4. vehicle
+    const vs::GateOutput g = gate.update(t);
+    vehicle.set_setpoint(g.setpoint);
+    vehicle.step(kTickS);
+
+    // 5. truth, metrics, series
+    if (k % kTruthTicks == 0) {
+      truth = sc.truth(vehicle.pose(), s_hint);
+      s_hint = truth.s_m;
+      metrics.add_truth(t, truth.e2_m, truth.e3_rad, truth.in_gap);
+      goal = truth.s_m >= sc.goal_s_m;
+    }
+    if (k % series_ticks == 0) {
+      const geometry::Pose2 q = vehicle.pose();
+      out.series.push_back({t, q.x, q.y, q.theta, truth.s_m, truth.e2_m, truth.e3_rad, truth.in_gap, last_vis_valid,
+                            last_vis_e2, last_vis_e3, cout.status.assist_active, con.speed_m_s, con.stick.phi_rad,
+                            cout.guidance.phi_d_rad, cout.command.omega_rad_s});
+    }
+  }
+  metrics.finish(static_cast<double>(k - 1) * kTickS, goal);
+  out.metrics = metrics.result();
+  out.frames = frame_index;
+  for (const auto& r : op.recognitions()) {
+    if (!r.complete) continue;
+    ++out.targets_recognised;
+    if (r.correct) ++out.targets_correct;
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return out;
+}
+
+}  // namespace cohelm::trial

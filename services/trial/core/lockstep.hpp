@@ -1,0 +1,98 @@
+// A whole trial in one process, in lockstep, without DDS: the same cores the services run
+// (simulator, camera renderer, vision, control, haptic stick, simulated operator), stepped
+// on one 1 kHz clock in the order the live system runs them. Deterministic for a seed;
+// used by `trial experiment` for batch studies.
+//
+// One tick (1 ms) at time t:
+//   1. camera (30 Hz): render the view of the current pose -> vision -> observation,
+//      available to control from the next control tick on (as over DDS);
+//   2. control (50 Hz): the control core on the latest operator sample, observation and
+//      vehicle presence -> velocity command (to the vehicle's command gate) and guidance
+//      (to the console);
+//   3. operator + console (1 kHz): the simulated operator perceives the vehicle and feels
+//      the stick -> hand force; the console moves the stick under motor + hand force; an
+//      operator sample is taken every 10 ms (100 Hz, as operator/input);
+//   4. vehicle: the gate's setpoint -> the simulated vehicle advances 1 ms;
+//   5. truth (100 Hz): metrics and time series.
+// Ownership: run_lockstep_trial owns every core for the duration of the call. Thread-safe
+// for concurrent calls (no shared state); the scenario is only read.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/geometry/camera.hpp"
+#include "common/scenario/scenario.hpp"
+#include "services/control/core/control_params.hpp"
+#include "services/haptic_console/core/console.hpp"
+#include "services/haptic_console/core/sim_operator.hpp"
+#include "services/trial/core/metrics.hpp"
+#include "services/trial/core/schedule.hpp"
+#include "services/vehicle_io/core/render/renderer.hpp"
+#include "services/vehicle_io/core/sim/command_gate.hpp"
+#include "services/vehicle_io/core/sim/sim_vehicle.hpp"
+#include "services/vision/core/vision_pipeline.hpp"
+
+namespace cohelm::trial {
+
+struct CameraSetup {
+  int width_px{640};            ///< default 640, [64, 4096], px
+  int height_px{480};           ///< default 480, [48, 4096], px
+  double hfov_rad{1.3962634};   ///< default 80 deg, [0.2, 2.8], rad
+  double distance_m{0.7};       ///< camera -> surface, default 0.7, [0.1, 5], m
+  double rate_hz{30.0};         ///< default 30, [1, 120], Hz
+  bool jpeg{false};             ///< encode + decode JPEG in the loop like the live system, default false
+  int jpeg_quality{85};         ///< [10, 100]
+};
+
+struct LockstepConfig {
+  control::ControlParams control{};
+  haptic_console::ConsoleParams console{};
+  vehicle_io::sim::SimVehicleParams vehicle{};
+  vehicle_io::sim::CommandGateParams gate{};
+  vehicle_io::RenderOptions render{};
+  vision::VisionConfig vision{};
+  CameraSetup camera{};
+  MetricsParams metrics{};
+  bool vision_in_loop{true};     ///< false: control gets the true errors (an ideal sensor)
+  double control_rate_hz{50.0};  ///< [10, 500], Hz
+  double time_limit_s{120.0};    ///< a trial not at the goal by then is ended, [1, 3600], s
+  double series_rate_hz{20.0};   ///< time-series rows per second, [1, 100], Hz
+};
+
+/// One row of a trial's time series (the columns of timeseries/p<id>_<mode>.csv).
+struct SeriesRow {
+  double t_s, x_m, y_m, theta_rad, s_m, e2_m, e3_rad;
+  bool in_gap, vis_valid;
+  double vis_e2_m, vis_e3_rad;
+  bool assist_active;
+  double speed_m_s, phi_y_rad, phi_d_rad, omega_rad_s;
+};
+
+struct TrialOutcome {
+  ScheduledTrial trial;
+  TrialMetrics metrics;
+  int targets_total{0};
+  int targets_recognised{0};
+  int targets_correct{0};
+  std::vector<SeriesRow> series;
+  double wall_s{0.0};  ///< not deterministic: how long the computation took
+  std::uint64_t frames{0};
+};
+
+/// The operator's view of a scenario (path, gaps, targets).
+haptic_console::OperatorWorld operator_world(const scenario::Scenario& sc);
+/// The vision tag table of a scenario (tag id -> curvature after it).
+vision::TagTable tag_table(const scenario::Scenario& sc);
+/// The camera model of a setup.
+geometry::CameraModel camera_model(const CameraSetup& c);
+
+/// Runs one trial. The renderer may be shared between calls on the same scenario and
+/// camera (it is only read); pass nullptr to make one. Throws std::invalid_argument for
+/// parameters a core rejects.
+TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scenario& sc,
+                                const ScheduledTrial& trial, const haptic_console::OperatorParams& op,
+                                const vehicle_io::SurfaceRenderer* renderer = nullptr);
+
+}  // namespace cohelm::trial
