@@ -45,8 +45,9 @@ struct HapticParams {
   /// [0, kd_max], N s/rad.
   double kd_min_n_s_rad{0.2};
   /// true: the guidance weight follows the message's blend (below); false: it follows only
-  /// active/fresh (for a control that fades by scaling the gains it sends). Default true.
-  bool apply_blend{true};
+  /// active/fresh. Default false: cohelm's control already fades by scaling the kp/kd it
+  /// sends with its blend, so weighting by blend again would fade in as blend^2.
+  bool apply_blend{false};
   /// Centring stiffness; default 5, range [0, 40], N/rad.
   double centring_kp_n_rad{5.0};
   /// Centring damping; default 0.3, range [0, 1.5], N s/rad.
