@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -15,6 +16,11 @@ using geometry::Pixel;
 using geometry::Vec2;
 
 Vec2 left_of(Vec2 t) { return {-t.y, t.x}; }
+
+// Roots of the crossing farther than this along the fit are extrapolation, not tape.
+constexpr double kMaxCrossingM = 1.5;
+// P^2 / (4 A) of a tape piece at least ~1.7 widths long; a disc has pi.
+constexpr double kMinElongation = 4.0;
 
 Vec2 unit(Vec2 v) {
   const double n = geometry::norm(v);
@@ -143,9 +149,9 @@ struct Quad {
 };
 
 // Least squares; a line when there are too few profiles for a curvature.
-// Tricube weights around the frame origin (the foot, once settled) make it a local
+// Tricube weights around the frame origin (the crossing, once settled) make it a local
 // regression: where the curvature jumps (line -> arc joints) the far profiles no longer
-// tilt the tangent at the foot.
+// tilt the tangent there.
 bool fit_quad(const std::vector<Profile>& ps, const std::vector<std::uint8_t>& use, double weight_half_m,
               Quad& q) {
   // Normal equations of [1 a a^2] in double: the window is centred, so they stay well conditioned.
@@ -199,21 +205,40 @@ bool fit_quad(const std::vector<Profile>& ps, const std::vector<std::uint8_t>& u
   return true;
 }
 
-// Arc parameter of the point of the fitted centreline nearest (ar, mr): Newton on the
-// squared distance, from the straight-line answer.
-double foot_param(const Quad& q, double ar, double mr, double a_lim) {
-  double a = ar;
-  for (int it = 0; it < 8; ++it) {
-    const double m = q.at(a);
-    const double d1 = q.slope(a);
-    const double g = (a - ar) + (m - mr) * d1;
-    // Far from a tight curve the Hessian can lose positivity; the floor keeps steps sane.
-    const double hess = std::max(0.2, 1.0 + d1 * d1 + (m - mr) * 2.0 * q.c2);
-    const double step = g / hess;
-    a = std::clamp(a - step, -a_lim, a_lim);
-    if (std::abs(step) < 1e-7) break;
+// Where the fitted centreline crosses the vehicle's lateral axis (the body line
+// xi = ref.x through the reference point): the paper's reference robot, e1 = 0
+// (frames.hpp). In the fit frame xi(a) is quadratic in a; of its roots within a_max the
+// one with the smallest |e2| is taken, as the ground truth does.
+std::optional<double> crossing_param(const Quad& q, const Frame& f, Vec2 ref, double a_max) {
+  const Vec2 d = f.o - ref;
+  const double c2 = q.c2 * f.n.x;
+  const double c1 = f.t.x + q.c1 * f.n.x;
+  const double c0 = d.x + q.c0 * f.n.x;
+  std::array<double, 2> roots{};
+  std::size_t n = 0;
+  if (std::abs(c2) < 1e-9 * std::max(1.0, std::abs(c1))) {
+    if (std::abs(c1) > 1e-12) roots[n++] = -c0 / c1;
+  } else {
+    const double disc = c1 * c1 - 4.0 * c2 * c0;
+    if (disc >= 0.0) {
+      // The cancellation-free pair of roots.
+      const double t = -0.5 * (c1 + std::copysign(std::sqrt(disc), c1));
+      roots[n++] = t / c2;
+      if (std::abs(t) > 0.0) roots[n++] = c0 / t;
+    }
   }
-  return a;
+  std::optional<double> best;
+  double best_abs = 1e18;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = roots[i];
+    if (!(std::abs(a) <= a_max)) continue;
+    const double eta = std::abs(d.y + a * f.t.y + q.at(a) * f.n.y);
+    if (eta < best_abs) {
+      best_abs = eta;
+      best = a;
+    }
+  }
+  return best;
 }
 
 ObservationStatus status_of(Probe p) {
@@ -333,10 +358,10 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
     }
     const double perim = cv::arcLength(c, true);
     const double w_est = perim > 0.0 ? 2.0 * area / perim : 0.0;
-    const cv::RotatedRect rr = cv::minAreaRect(c);
-    const double long_side = std::max(rr.size.width, rr.size.height);
-    // Blobs (targets, reflections) are as wide as they are long; the tape is a strip.
-    if (w_est < 0.35 * w_px || w_est > 1.8 * w_px || long_side < min_len_px) {
+    // P^2 / 4A is L/w + 2 + w/L for an L x w strip and pi for any disc: blobs
+    // (targets, reflections, tape-coloured decoys) are not elongated enough.
+    const double elongation = perim * perim / (4.0 * area);
+    if (w_est < 0.5 * w_px || w_est > 1.5 * w_px || elongation < kMinElongation) {
       ++rejected;
       continue;
     }
@@ -382,7 +407,7 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   fr.t = unit({-std::sin(phi) / cam.fy_px, std::cos(phi) / cam.fx_px});
   fr.n = left_of(fr.t);
 
-  // --- Local fit, re-centred on the foot of the reference point --------------------
+  // --- Local fit, re-centred on the crossing with the lateral axis ------------------
   const double A = p.fit_half_length_m;
   const int K = std::max(1, static_cast<int>(std::lround(A / p.station_step_m)));
   ProbeSetup ps{&sel_, &cam, h_m, 2.0 * p.tape_width_m, 0.5 / px_per_m, p.tape_width_m, p.width_tol};
@@ -414,8 +439,8 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
     }
     if (n_ok < static_cast<std::size_t>(p.min_samples)) {
       const auto worst = static_cast<Probe>(std::max_element(fails.begin(), fails.end()) - fails.begin());
-      return failed(n_ok == 0 ? status_of(worst) : ObservationStatus::kLowConfidence,
-                    n_ok == 0 ? reason_of(worst) : "too few tape profiles for a fit");
+      // Mostly missing tape is a gap or a tape end; mostly outside, the image border.
+      return failed(status_of(worst), n_ok == 0 ? reason_of(worst) : "too few tape profiles for a fit");
     }
     if (!fit_quad(profiles, use, weight_half, q)) {
       return failed(ObservationStatus::kLowConfidence, "centreline fit failed");
@@ -438,36 +463,33 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
     if (dropped && !fit_quad(profiles, use, weight_half, q)) {
       return failed(ObservationStatus::kLowConfidence, "centreline fit failed");
     }
-    const Vec2 r = ref_body - fr.o;
-    a_star = foot_param(q, geometry::dot(r, fr.t), geometry::dot(r, fr.n), A);
+    const std::optional<double> root = crossing_param(q, fr, ref_body, kMaxCrossingM);
+    if (!root) {
+      return failed(ObservationStatus::kOutOfView,
+                    "the tape does not cross the lateral axis near the reference point");
+    }
+    // Long jumps go through several windows: the quadratic is only trusted near its data.
+    a_star = std::clamp(*root, -A, A);
     used = fr;
-    const Vec2 foot = fr.o + a_star * fr.t + q.at(a_star) * fr.n;
-    shift = geometry::norm(foot - fr.o);
+    const Vec2 cross = fr.o + a_star * fr.t + q.at(a_star) * fr.n;
+    shift = geometry::norm(cross - fr.o);
     Frame next;
-    next.o = foot;
+    next.o = cross;
     next.t = unit(fr.t + q.slope(a_star) * fr.n);
     next.n = left_of(next.t);
     fr = next;
     if (shift < 1e-3) break;
   }
-  if (shift > 0.01) return failed(ObservationStatus::kLowConfidence, "centreline fit did not settle");
-
-  // --- Is the tape really there at the foot? (gaps, tape ends, image border) -------
+  // --- Is the tape really there at the crossing? (gaps, tape ends, image border) ---
+  // Checked before convergence: a window stuck at a tape end is a gap, not a bad fit.
   for (const Profile& pr : profiles) {
     if (std::abs(pr.a - a_star) <= std::max(p.end_margin_m, 0.5 * p.station_step_m) &&
         pr.result != Probe::kOk) {
       return failed(status_of(pr.result), reason_of(pr.result));
     }
   }
-
-  const Vec2 foot = used.o + a_star * used.t + q.at(a_star) * used.n;
-  // A foot on the tape that is farther than the nearest tape pixel (plus half a width)
-  // is only a local minimum of the distance: the piece comes nearer at its end, so the
-  // path's closest point lies beyond that end, in a gap. Seen beside curves past a gap.
-  const double nearest_edge_m = std::max(0.0, -best_dist) / px_per_m;
-  if (geometry::norm(foot - ref_body) > nearest_edge_m + 0.5 * p.tape_width_m + p.end_margin_m) {
-    return failed(ObservationStatus::kNoPath, "tape ends before the reference point (gap or tape end)");
-  }
+  if (shift > 0.01) return failed(ObservationStatus::kLowConfidence, "centreline fit did not settle");
+  const Vec2 cross = used.o + a_star * used.t + q.at(a_star) * used.n;
 
   TapeEstimate e;
   Vec2 tangent = unit(used.t + q.slope(a_star) * used.n);
@@ -480,9 +502,10 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
     tangent = -1.0 * tangent;
     rho = -rho;
   }
-  const Vec2 d = foot - ref_body;
-  e.e1_m = d.x;
-  e.e2_m = d.y;
+  if (std::abs(tangent.x) < std::cos(p.max_abs_e3_rad)) {
+    return failed(ObservationStatus::kLowConfidence, "tape nearly parallel to the lateral axis");
+  }
+  e.e2_m = cross.y - ref_body.y;
   e.e3_rad = geometry::wrap_pi(std::atan2(tangent.y, tangent.x));
   e.rho_fit_1_m = rho;
 
@@ -503,7 +526,9 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   const double coverage =
       static_cast<double>(widths.size()) / static_cast<double>(std::max<std::size_t>(1, n_in_view));
   const double q_fit = std::exp(-std::pow(e.rms_m / (0.1 * p.tape_width_m), 2));
-  const double q_width = std::clamp(1.0 - std::abs(e.width_m / p.tape_width_m - 1.0) / p.width_tol, 0.0, 1.0);
+  // Up to 10 % off is blur and the saturation threshold widening the edges, not doubt.
+  const double q_width = std::clamp(
+      1.0 - std::max(0.0, std::abs(e.width_m / p.tape_width_m - 1.0) - 0.1) / (p.width_tol - 0.1), 0.0, 1.0);
   e.confidence = std::clamp(coverage * q_fit * q_width, 0.0, 1.0);
   e.status = ObservationStatus::kOk;
   return e;

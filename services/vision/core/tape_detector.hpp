@@ -1,16 +1,19 @@
-// Finds the path tape in one upward camera frame and measures where it passes the
-// vehicle's reference point (the surface point above the optical centre) and in which
-// direction, in the body frame of frames.hpp.
+// Finds the path tape in one upward camera frame and measures where it crosses the
+// vehicle's lateral axis through the reference point (the surface point above the
+// optical centre): the paper's reference robot, e1 = 0, e2 = d / cos(e3) for a tape at
+// perpendicular distance d (frames.hpp, geometry::path_error), and the tape's direction
+// there, in the body frame.
 //
 // Method: colour segmentation (HSV hue window around the tape colour, or an intensity
 // window for grayscale frames), a small opening, external contours rejected by size and
 // shape (area, 2*area/perimeter ~ tape width, elongation), the contour nearest the
 // reference point; then cross-section profiles of that component taken perpendicular to
 // the current tangent estimate at stations along it, whose mid-points are fitted with a
-// LOCAL quadratic centreline (in metres, body frame) around the foot of the reference
-// point on the tape; the window is re-centred on the foot until it settles. e2/e3 come
-// from the foot and the tangent there, so curves do not bias them the way a global line
-// fit would.
+// LOCAL tricube-weighted quadratic centreline (in metres, body frame) around the
+// crossing; the window is re-centred on the crossing until it settles. e2/e3 come from
+// the crossing and the tangent there, so curves do not bias them the way a global line
+// fit would. Where the lateral axis crosses the fitted curve twice, the crossing with
+// the smaller |e2| is taken, like the ground truth does.
 //
 // Direction: the tape is not directed in the image. The tangent is oriented closest to
 // the prior direction when one is given (the previous estimate), else to the vehicle's
@@ -47,19 +50,30 @@ struct TapeColour {
 
 struct TapeParams {
   TapeColour colour;
-  double tape_width_m{0.05};  ///< tape width (from the scenario), default 0.05, range 0.005..0.5, m
-  int open_px{3};             ///< opening kernel against speckle, default 3, 0 (off) or odd 3..9, px
-  double min_length_m{0.06};  ///< shortest tape piece kept, default 0.06, range 0.01..1, m
-  double width_tol{0.25};  ///< a profile's width may differ from tape_width_m by this fraction, default 0.25,
-                           ///< range 0.1..0.9
-  double fit_half_length_m{
-      0.15};  ///< fit window, +- along the tape from the foot, default 0.15, range 0.03..0.5, m
-  double station_step_m{0.01};  ///< spacing of the profiles, default 0.01, range 0.002..0.05, m
-  double end_margin_m{
-      0.02};  ///< the tape must continue this far on both sides of the foot, default 0.02, range 0..0.1, m
-  bool weighted_fit{true};  ///< tricube-weighted (local) fit instead of a plain one, default true
-  int max_iterations{4};    ///< re-centring passes, default 4, range 1..10
-  int min_samples{6};       ///< fewer good profiles -> LOW_CONFIDENCE, default 6, range 3..100
+  /// Tape width (from the scenario). Default 0.05, range 0.005..0.5, m.
+  double tape_width_m{0.05};
+  /// Opening kernel against speckle. Default 3, 0 (off) or odd 3..9, px.
+  int open_px{3};
+  /// Shortest tape piece kept. Default 0.06, range 0.01..1, m.
+  double min_length_m{0.06};
+  /// A profile's width may differ from tape_width_m by this fraction. Default 0.25, range 0.1..0.9.
+  double width_tol{0.25};
+  /// Fit window, +- along the tape from the crossing. Default 0.15, range 0.03..0.5, m.
+  double fit_half_length_m{0.15};
+  /// Spacing of the profiles. Default 0.01, range 0.002..0.05, m.
+  double station_step_m{0.01};
+  /// The tape must continue this far on both sides of the crossing (else NO_PATH /
+  /// OUT_OF_VIEW): the band at gap edges. Default 0.02, range 0..0.1, m.
+  double end_margin_m{0.02};
+  /// A tape closer than this to the lateral axis -> LOW_CONFIDENCE: e2 = d / cos(e3)
+  /// becomes ill-conditioned. Default 1.309 (75 deg), range 0.5..1.5, rad.
+  double max_abs_e3_rad{1.309};
+  /// Tricube-weighted (local) fit instead of a plain one. Default true.
+  bool weighted_fit{true};
+  /// Re-centring passes. Default 6, range 1..20.
+  int max_iterations{6};
+  /// Fewer good profiles -> LOW_CONFIDENCE. Default 6, range 3..100.
+  int min_samples{6};
 };
 
 /// Direction hint for orienting the tangent (the previous estimate).
@@ -70,12 +84,12 @@ struct TapePrior {
 
 /// The tape relative to the reference point, body frame (frames.hpp).
 struct TapeEstimate {
-  ObservationStatus status{ObservationStatus::kNoPath};  ///< kOk, kNoPath, kOutOfView or kLowConfidence
-  std::string reason;                                    ///< why not kOk
-  double e1_m{0.0};         ///< forward offset of the foot from the reference point, m
-  double e2_m{0.0};         ///< lateral offset of the foot (closest tape point), > 0 left, m
-  double e3_rad{0.0};       ///< direction of the tape at the foot relative to forward, CCW, rad
-  double rho_fit_1_m{0.0};  ///< curvature of the fitted centreline at the foot, in the chosen direction, 1/m
+  /// kOk, kNoPath, kOutOfView, kLowConfidence (kBadFrame / kNoCameraDistance for unusable input).
+  ObservationStatus status{ObservationStatus::kNoPath};
+  std::string reason;       ///< why not kOk
+  double e2_m{0.0};         ///< where the tape centre crosses the lateral axis, > 0 left, m
+  double e3_rad{0.0};       ///< direction of the tape there relative to forward, CCW, rad
+  double rho_fit_1_m{0.0};  ///< curvature of the fitted centreline there, chosen direction, 1/m
   double confidence{0.0};   ///< 0..1: profile coverage x fit residual x width agreement
   double width_m{0.0};      ///< median profile width, m
   double rms_m{0.0};        ///< RMS residual of the centreline fit, m

@@ -144,7 +144,7 @@ void VisionPipeline::update_tags(const std::vector<TagDetection>& dets, const ge
   geometry::Vec2 base = ref;
   double dir = 0.0;
   if (tape != nullptr) {
-    base = ref + geometry::Vec2{tape->e1_m, tape->e2_m};
+    base = ref + geometry::Vec2{0.0, tape->e2_m};
     dir = tape->e3_rad;
   } else if (prior_t_ns_) {
     dir = prior_e3_rad_;
