@@ -1,0 +1,93 @@
+# vehicle_io configuration
+# Every key with its default; each comment gives range, unit and meaning.
+sim:
+  scenario: "u_path"  # any text; scenario name (deploy/scenarios/<name>.yaml) or path to a scenario file
+  rate_factor: 1  # [0.05, 20] 1; simulated seconds per wall-clock second (--rate-factor overrides); the rates stay wall-clock
+  integration_rate_hz: 500  # [200, 10000] Hz; the largest internal integration step is 1/this
+  start_depth_m: 0.8  # [0.05, 10] m; depth of the vehicle origin at start and after a trial reset
+  depth_time_constant_s: 1.5  # [0.05, 30] s; first-order response of the held depth to a commanded depth
+  battery_v: 15.5  # [0, 30] V; battery voltage reported in vehicle/state (constant)
+  hydro:
+    mass_kg: 11.5  # [0.1, 100] kg; rigid-body mass (Wu 2018: 11.5)
+    iz_kg_m2: 0.16  # [0.001, 10] kg m^2; yaw inertia about the body origin
+    x_udot_kg: -5.5  # [-100, 0] kg; surge added mass X_u'
+    y_vdot_kg: -12.7  # [-100, 0] kg; sway added mass Y_v'
+    n_rdot_kg_m2: -0.12  # [-10, 0] kg m^2; yaw added inertia N_r'
+    x_u_n_s_m: -4.03  # [-100, 0] N s/m; linear surge damping X_u
+    y_v_n_s_m: -6.22  # [-100, 0] N s/m; linear sway damping Y_v
+    n_r_nm_s_rad: -0.07  # [-10, 0] N m s/rad; linear yaw damping N_r
+    x_uu_n_s2_m2: -18.18  # [-200, 0] N s^2/m^2; quadratic surge damping X_u|u|
+    y_vv_n_s2_m2: -21.66  # [-200, 0] N s^2/m^2; quadratic sway damping Y_v|v|
+    n_rr_nm_s2_rad2: -1.55  # [-20, 0] N m s^2/rad^2; quadratic yaw damping N_r|r|
+  thrusters:
+    max_forward_n: 40  # [0.1, 100] N; largest forward thrust of each thruster (T200: ~36 N at 12 V, ~51 N at 16 V)
+    max_reverse_n: 30  # [0.1, 100] N; largest reverse thrust of each thruster (T200: ~29 N at 12 V, ~40 N at 16 V)
+    time_constant_s: 0.08  # [0, 1] s; first-order thrust lag
+  controller:
+    reference_time_s: 0.1  # [0, 2] s; reference-model time constant that shapes setpoint steps (0: unfiltered)
+    actuator_time_s: 0.08  # [0, 1] s; thruster lag the feedback expects (match sim.thrusters.time_constant_s)
+    kp_u_1_s: 8  # [0, 50] 1/s; surge proportional gain (a bandwidth)
+    ki_u_1_s2: 16  # [0, 200] 1/s^2; surge integral gain
+    kp_v_1_s: 8  # [0, 50] 1/s; sway proportional gain
+    ki_v_1_s2: 16  # [0, 200] 1/s^2; sway integral gain
+    kp_r_1_s: 8  # [0, 50] 1/s; yaw-rate proportional gain
+    ki_r_1_s2: 30  # [0, 200] 1/s^2; yaw-rate integral gain
+    integral_max_x_n: 40  # [0, 200] N; clamp of the surge integral force
+    integral_max_y_n: 40  # [0, 200] N; clamp of the sway integral force
+    integral_max_n_nm: 4  # [0, 50] N m; clamp of the yaw integral moment
+    coriolis_feedforward: true  # true or false; add the Coriolis force of the reference so that turning at speed does not slip sideways
+  current:
+    mean_x_m_s: 0  # [-1, 1] m/s; mean water current along world x
+    mean_y_m_s: 0  # [-1, 1] m/s; mean water current along world y
+    sigma_m_s: 0  # [0, 0.5] m/s; stationary std dev of the Gauss-Markov variation per axis (0: constant current)
+    correlation_time_s: 30  # [0.1, 3600] s; Gauss-Markov time constant
+    seed: 1  # [0, 9007199254740992] 1; seed of the current's generator
+command:
+  timeout_s: 0.3  # [0.02, 10] s; no fresh valid command for longer than this: zero setpoints, failsafe set
+  ramp_time_s: 1  # [0, 10] s; after a failsafe the command is ramped in from 0 to 1 over this time
+  max_abs_v_xi_m_s: 1.5  # [0.01, 3] m/s; a larger |v_xi| drops the command
+  max_abs_v_eta_m_s: 1  # [0.01, 3] m/s; a larger |v_eta| drops the command
+  max_abs_omega_rad_s: 1.5  # [0.01, 5] rad/s; a larger |omega| drops the command
+  depth_min_m: 0.3  # [0, 10] m; shallowest accepted depth target (a negative target means hold, always accepted)
+  depth_max_m: 1.5  # [0, 10] m; deepest accepted depth target
+  armed_at_start: true  # true or false; the thrusters may run from start (the sim has no arming switch)
+camera:
+  width_px: 640  # [16, 4096] px; image width
+  height_px: 480  # [16, 4096] px; image height
+  hfov_deg: 80  # [10, 170] deg; horizontal field of view (square pixels)
+  offset_xi_m: 0  # [-1, 1] m; optical centre ahead of the vehicle origin; the reference point of sim/truth is above it
+  offset_eta_m: 0  # [-1, 1] m; optical centre left of the vehicle origin
+  mount_height_m: 0.1  # [0, 1] m; optical centre above the depth reference: camera distance to the surface = depth - this
+  jpeg_quality: 85  # [1, 100] 1; JPEG quality of camera/image
+render:
+  texture_px_per_m: 500  # [100, 2000] px/m; resolution of the pre-drawn surface (memory grows with its square)
+  noise_sigma: 2  # [0, 50] grey levels; std dev of the additive sensor noise
+  blur_sigma_px: 0.6  # [0, 5] px; std dev of the optics' Gaussian blur (0: off)
+  brightness_variation: 0.1  # [0, 0.5] 1; per-frame global gain in [1-v, 1+v] plus a gradient of up to v/2 across the image
+  background_texture_amplitude: 0.08  # [0, 0.5] 1; static low-frequency brightness texture of the surface, fraction of its brightness
+  background_texture_scale_m: 0.35  # [0.05, 5] m; feature size of that texture
+  slit_width_fraction: 0.22  # [0.01, 1] 1; width of a target's slit / its radius
+  slit_inner_fraction: 0.3  # [0, 0.99] 1; slits run from the rim inward to this fraction of the radius
+  texture_seed: 1  # [0, 9007199254740992] 1; seed of the surface texture
+  noise_seed: 1  # [0, 9007199254740992] 1; base of the per-frame noise seeds (seed of frame n derives from it and n)
+rates:
+  step_hz: 100  # [20, 1000] Hz; control and simulation loop
+  truth_hz: 100  # [1, 1000] Hz; sim/truth publication (at most rates.step_hz)
+  state_hz: 50  # [1, 1000] Hz; vehicle/state publication (at most rates.step_hz), plus one sample on each failsafe change
+  camera_hz: 30  # [1, 120] Hz; camera/image publication, on its own thread
+  stats_period_s: 30  # [0, 3600] s; loop statistics log line (0: never)
+dds:
+  command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it
+  command_lease_s: 0.5  # [0.05, 30] s; liveliness lease of the command profile: a killed writer is declared not alive after it
+  reliable_max_blocking_s: 0.05  # [0.001, 1] s; longest a reliable write may block on a full history
+topics:
+  camera_image: "camera/image"  # any text; DDS topic name
+  vehicle_state: "vehicle/state"  # any text; DDS topic name
+  vision_path: "vision/path"  # any text; DDS topic name
+  operator_input: "operator/input"  # any text; DDS topic name
+  control_command: "control/command"  # any text; DDS topic name
+  control_guidance: "control/guidance"  # any text; DDS topic name
+  control_status: "control/status"  # any text; DDS topic name
+  sim_truth: "sim/truth"  # any text; DDS topic name
+  mission_path: "mission/path"  # any text; DDS topic name
+  trial_event: "trial/event"  # any text; DDS topic name

@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# The demo: the whole closed loop in simulation, as separate processes over DDS on loopback.
+# Starts vehicle_io (sim), vision, control, haptic_console (simulated operator) and the
+# recorder; runs the scenario once in MC and once in CC with the same simulated participant;
+# stops every process cleanly; writes runs/<stamp>/ (runs/latest points to it) with the logs,
+# the recording, summary.json and report.md with plots; prints a summary table.
+#   ./cohelm demo [--display] [--scenario NAME] [--participant N] [--seed S] [--out DIR]
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+BIN="${COHELM_BUILD_DIR:-$ROOT/build}/bin"
+PY=/usr/bin/python3
+
+scenario=u_path
+participant=1
+seed=1
+display=()
+out=""
+modes="MC,CC"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --display) display=(--display) ;;
+    --scenario) scenario="$2"; shift ;;
+    --participant) participant="$2"; shift ;;
+    --seed) seed="$2"; shift ;;
+    --out) out="$2"; shift ;;
+    --modes) modes="$2"; shift ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    *) echo "demo: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$ROOT/deploy/cyclonedds/loopback.xml}"
+export COHELM_SOURCE_DIR="$ROOT"
+# A domain of its own unless one is given, so a demo does not talk to another one.
+export COHELM_DOMAIN="${COHELM_DOMAIN:-$((100 + $$ % 100))}"
+
+if [ -z "$out" ]; then
+  stamp="$(date -u +%Y%m%d-%H%M%S)"
+  mkdir -p "$ROOT/runs"
+  out="$ROOT/runs/$stamp"
+  mkdir -p "$out"
+  ln -sfn "$stamp" "$ROOT/runs/latest"
+fi
+mkdir -p "$out/logs"
+
+declare -A pid
+order=()
+start() {
+  local name="$1"; shift
+  "$BIN/$name" "$@" >"$out/logs/$name.log" 2>&1 &
+  pid[$name]=$!
+  order+=("$name")
+}
+
+stop_all() {
+  local rc=0 name
+  for name in "${order[@]}"; do kill -TERM "${pid[$name]}" 2>/dev/null || true; done
+  for name in "${order[@]}"; do
+    local st=0
+    wait "${pid[$name]}" || st=$?
+    if [ "$st" -ne 0 ]; then
+      echo "demo: $name exited with status $st (log: $out/logs/$name.log)" >&2
+      tail -n 20 "$out/logs/$name.log" >&2 || true
+      rc=1
+    else
+      echo "demo: $name stopped cleanly"
+    fi
+  done
+  return $rc
+}
+trap 'stop_all >/dev/null 2>&1 || true; exit 130' INT TERM
+
+wait_ready() {
+  local name="$1" t=0
+  until grep -q '\] ready' "$out/logs/$name.log" 2>/dev/null; do
+    if ! kill -0 "${pid[$name]}" 2>/dev/null; then
+      echo "demo: $name died during start-up:" >&2; tail -n 30 "$out/logs/$name.log" >&2; return 1
+    fi
+    sleep 0.2; t=$((t + 1))
+    [ $t -lt 300 ] || { echo "demo: $name not ready within 60 s" >&2; return 1; }
+  done
+}
+
+echo "demo: scenario $scenario, participant $participant, DDS domain $COHELM_DOMAIN, output $out"
+start vehicle_io --set "sim.scenario=$scenario"
+start vision
+start control
+start haptic_console --device sim "${display[@]}"
+start recorder --out "$out/recording" --meta "scenario=$scenario" --meta "participant=$participant" --meta "seed=$seed" \
+  --meta-config "vehicle_io=$ROOT/deploy/config/vehicle_io.yaml" --meta-config "vision=$ROOT/deploy/config/vision.yaml" \
+  --meta-config "control=$ROOT/deploy/config/control.yaml" \
+  --meta-config "haptic_console=$ROOT/deploy/config/haptic_console.yaml"
+for name in "${order[@]}"; do
+  if ! wait_ready "$name"; then stop_all || true; exit 1; fi
+done
+echo "demo: all services ready; running the trials ($modes)"
+
+trial_rc=0
+"$BIN/trial" live --modes "$modes" --participant "$participant" --seed "$seed" --scenario "$scenario" --out "$out" \
+  2>&1 | tee "$out/logs/trial.log" || trial_rc=$?
+services_rc=0
+stop_all || services_rc=$?
+[ "$trial_rc" -eq 0 ] || { echo "demo: the trial runner failed ($trial_rc)" >&2; exit 1; }
+[ "$services_rc" -eq 0 ] || { echo "demo: a service did not stop cleanly" >&2; exit 1; }
+
+if ! "$PY" "$ROOT/tools/analyze.py" "$out" >"$out/logs/analyze.log" 2>&1; then
+  echo "demo: the report could not be made:" >&2; cat "$out/logs/analyze.log" >&2; exit 1
+fi
+"$PY" "$ROOT/tools/analyze.py" "$out" --summary-only
+echo "demo: report $out/report.md"

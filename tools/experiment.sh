@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The paper's study: 16 simulated participants, MC and CC each, crossover with
+# counterbalanced order, vision in the loop, in lockstep (no DDS); then the statistics
+# and the report.   ./cohelm experiment [--participants N] [--seed S] [--out DIR] [--set k=v ...]
+# With --live --participants FILE: the same design with people at a real joystick.
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+BIN="${COHELM_BUILD_DIR:-$ROOT/build}/bin"
+export COHELM_SOURCE_DIR="$ROOT"
+out=""
+args=()
+live=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift ;;
+    --live) live=1 ;;
+    *) args+=("$1") ;;
+  esac
+  shift
+done
+if [ -z "$out" ]; then
+  stamp="$(date -u +%Y%m%d-%H%M%S)"
+  out="$ROOT/runs/experiment-$stamp"
+  mkdir -p "$ROOT/runs"
+  ln -sfn "experiment-$stamp" "$ROOT/runs/latest"
+fi
+if [ "$live" -eq 1 ]; then
+  exec "$ROOT/tools/live_study.sh" --out "$out" "${args[@]}"
+fi
+"$BIN/trial" experiment --out "$out" "${args[@]}"
+/usr/bin/python3 "$ROOT/tools/analyze.py" "$out"
+/usr/bin/python3 "$ROOT/tools/analyze.py" "$out" --summary-only
+echo "experiment: report $out/report.md"
