@@ -44,7 +44,9 @@ TEST(Golden, StoredFramesGiveTheRecordedObservations) {
     const nlohmann::json& truth = fr["truth"];
     EXPECT_EQ(std::string(to_string(o.status)), rec["status"].get<std::string>()) << o.reason;
     EXPECT_EQ(o.tag_ids, rec["tag_ids"].get<std::vector<int>>());
-    if (truth["in_gap"].get<bool>()) EXPECT_FALSE(o.valid);
+    if (truth["in_gap"].get<bool>()) {
+      EXPECT_FALSE(o.valid);
+    }
     if (!o.valid) continue;
     ++ok;
     EXPECT_NEAR(o.e2_m, truth["e2_m"].get<double>(), 3e-3);
