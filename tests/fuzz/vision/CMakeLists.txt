@@ -1,0 +1,14 @@
+# The vision fuzz target. With g++ (the default build) it runs as a CTest that replays the
+# seed corpus through process(); the libFuzzer build needs clang and is run_fuzz.sh's job
+# (target fuzz_vision_clang here, never part of ALL, so it cannot break a g++ build).
+cohelm_test(fuzz_vision_replay SOURCES fuzz_process.cpp replay_test.cpp LIBS vision_core TIMEOUT 120)
+target_compile_definitions(fuzz_vision_replay PRIVATE COHELM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+find_program(COHELM_CLANGXX NAMES clang++ clang++-16 clang++-15 clang++-14)
+if(COHELM_CLANGXX)
+  add_custom_target(fuzz_vision_clang
+    COMMAND ${CMAKE_COMMAND} -E env CXX=${COHELM_CLANGXX} OUT=${PROJECT_BINARY_DIR}/bin/fuzz_vision
+      bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh --build-only
+    COMMENT "libFuzzer build of the vision core (clang, ASan)"
+    VERBATIM)
+endif()
