@@ -4,6 +4,7 @@
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace cohelm::vision {
 namespace {
@@ -131,12 +132,20 @@ DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim) {
         if (info->progressive && !lim.allow_progressive) return bad("progressive JPEG not allowed");
         if (!has_eoi(d)) return bad("truncated JPEG (no end-of-image marker)");
         const cv::_InputArray in(d.data(), static_cast<int>(d.size()));
-        const int mode = info->components == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR;
+        const bool reduce = lim.reduce_above_width_px > 0 && info->width_px > lim.reduce_above_width_px;
+        const int mode = info->components == 1
+                             ? (reduce ? cv::IMREAD_REDUCED_GRAYSCALE_2 : cv::IMREAD_GRAYSCALE)
+                             : (reduce ? cv::IMREAD_REDUCED_COLOR_2 : cv::IMREAD_COLOR);
         cv::Mat img = cv::imdecode(in, mode);
         if (img.empty()) return bad("JPEG decoder failed");
-        if (img.cols != info->width_px || img.rows != info->height_px) {
+        out.scale = reduce ? 2 : 1;
+        // libjpeg's scaled output rounds up.
+        if (img.cols != (info->width_px + out.scale - 1) / out.scale ||
+            img.rows != (info->height_px + out.scale - 1) / out.scale) {
           return bad("decoded size differs from the JPEG header");
         }
+        out.width_px = info->width_px;
+        out.height_px = info->height_px;
         (info->components == 1 ? out.gray : out.bgr) = std::move(img);
         break;
       }
@@ -152,11 +161,17 @@ DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim) {
         }
         // The core only reads pixels, so borrowing the caller's bytes is safe and saves a copy.
         void* px = const_cast<std::uint8_t*>(d.data());
-        if (channels == 3) {
-          out.bgr = cv::Mat(frame.height_px, frame.width_px, CV_8UC3, px);
-        } else {
-          out.gray = cv::Mat(frame.height_px, frame.width_px, CV_8UC1, px);
+        cv::Mat img(frame.height_px, frame.width_px, channels == 3 ? CV_8UC3 : CV_8UC1, px);
+        out.width_px = frame.width_px;
+        out.height_px = frame.height_px;
+        if (lim.reduce_above_width_px > 0 && frame.width_px > lim.reduce_above_width_px &&
+            frame.width_px % 2 == 0 && frame.height_px % 2 == 0) {
+          cv::Mat small;
+          cv::resize(img, small, cv::Size(frame.width_px / 2, frame.height_px / 2), 0, 0, cv::INTER_AREA);
+          img = small;
+          out.scale = 2;
         }
+        (channels == 3 ? out.bgr : out.gray) = img;
         break;
       }
       default:

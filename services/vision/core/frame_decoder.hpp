@@ -38,6 +38,10 @@ struct DecodeLimits {
   int min_height_px{16};            ///< default 16, range 1..max, px
   std::size_t max_bytes{8u << 20};  ///< default 8 MiB, range 1 KiB..256 MiB, bytes of one frame
   bool allow_progressive{false};    ///< default false: progressive JPEGs cost many passes to decode
+  /// Frames wider than this are decoded at half size (JPEG DCT scaling, or an area
+  /// average of raw frames with even sizes): a 1280x720 frame then costs what a 640x360
+  /// one does, and the tape still spans ~13 px. Default 960, 0 = never, px.
+  int reduce_above_width_px{960};
 };
 
 /// Width and height read from a JPEG header.
@@ -58,6 +62,9 @@ struct DecodedFrame {
   std::string reason;  ///< why not ok
   cv::Mat bgr;         ///< CV_8UC3 (JPEG colour or BGR8; BGR8 borrows the input bytes)
   cv::Mat gray;        ///< CV_8UC1 (grayscale JPEG or GRAY8; GRAY8 borrows the input bytes)
+  int width_px{0};     ///< size of the frame as sent, px (the image may be reduced)
+  int height_px{0};
+  int scale{1};  ///< the image is the frame reduced by this factor (1 or 2)
 };
 
 /// Validates and decodes one frame. Catches every exception from OpenCV.

@@ -341,8 +341,7 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   const double w_px = p.tape_width_m * px_per_m;
   const double min_len_px = p.min_length_m * px_per_m;
   std::vector<std::vector<cv::Point>> contours;
-  mask2_ = mask_.clone();  // findContours may modify its input on older OpenCV
-  cv::findContours(mask2_, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::findContours(mask_, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   const Vec2 ref_body = cam.offset_body_m;
   const Pixel ref_px = geometry::project_body(cam, ref_body, h_m);
   const cv::Point2f ref_pt(static_cast<float>(ref_px.u), static_cast<float>(ref_px.v));

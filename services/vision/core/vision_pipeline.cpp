@@ -67,13 +67,24 @@ Observation VisionPipeline::process(const FrameView& frame, const geometry::Came
   }
 }
 
-Observation VisionPipeline::run(const FrameView& frame, const geometry::CameraModel& cam, double h_m,
+Observation VisionPipeline::run(const FrameView& frame, const geometry::CameraModel& cam_in, double h_m,
                                 const TagTable& tags, std::int64_t t_ns) {
   const DecodedFrame img = decode_frame(frame, config_.limits);
   if (!img.ok) return invalid(ObservationStatus::kBadFrame, img.reason);
   const cv::Mat& any = img.bgr.empty() ? img.gray : img.bgr;
-  if (any.cols != cam.width_px || any.rows != cam.height_px) {
+  if (img.width_px != cam_in.width_px || img.height_px != cam_in.height_px) {
     return invalid(ObservationStatus::kBadFrame, "frame size differs from the camera model");
+  }
+  // A reduced image has its own intrinsics: pixel i covers frame pixels s*i .. s*i+s-1.
+  geometry::CameraModel cam = cam_in;
+  if (img.scale > 1) {
+    const double s = img.scale;
+    cam.width_px = any.cols;
+    cam.height_px = any.rows;
+    cam.fx_px /= s;
+    cam.fy_px /= s;
+    cam.cx_px = (cam.cx_px - 0.5 * (s - 1.0)) / s;
+    cam.cy_px = (cam.cy_px - 0.5 * (s - 1.0)) / s;
   }
   if (!(cam.fx_px > 0.0) || !(cam.fy_px > 0.0) || !std::isfinite(cam.cx_px) || !std::isfinite(cam.cy_px) ||
       !std::isfinite(cam.offset_body_m.x) || !std::isfinite(cam.offset_body_m.y)) {

@@ -96,8 +96,8 @@ class VisionPipeline {
     std::int64_t last_seen_ns{0};
   };
 
-  Observation run(const FrameView& frame, const geometry::CameraModel& cam, double h_m, const TagTable& tags,
-                  std::int64_t t_ns);
+  Observation run(const FrameView& frame, const geometry::CameraModel& cam_in, double h_m,
+                  const TagTable& tags, std::int64_t t_ns);
   void update_tags(const std::vector<TagDetection>& dets, const geometry::CameraModel& cam, double h_m,
                    const TagTable& table, const TapeEstimate* tape, std::int64_t t_ns, Observation& obs);
 

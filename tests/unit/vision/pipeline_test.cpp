@@ -208,6 +208,34 @@ TEST(Pipeline, DirectionPriorExpires) {
   EXPECT_NEAR(o.e3_rad, -60 * kDeg, 0.5 * kDeg);
 }
 
+TEST(Pipeline, WideFramesAreMeasuredAtHalfSizeAsAccurately) {
+  const TaggedScene t = s_curve();
+  const geometry::CameraModel hd = test::default_camera({0.05, 0.0}, 1280, 720);
+  const geometry::Pose2 q = test::pose_for(t.scene.path, 1.5, -0.2, 30 * kDeg, hd.offset_body_m);
+  const geometry::PathError truth =
+      geometry::path_error(t.scene.path, test::reference_pose(q, hd.offset_body_m));
+  const cv::Mat img = test::paint(t.scene, hd, q, kH, 5);
+  const auto jpg = test::to_jpeg(img);
+  for (int reduce : {960, 0}) {
+    VisionConfig cfg;
+    cfg.limits.reduce_above_width_px = reduce;
+    VisionPipeline pipe(cfg);
+    for (const FrameView& f : {test::jpeg_view(jpg), test::bgr_view(img)}) {
+      const Observation o = pipe.process(f, hd, kH, t.table, 0);
+      ASSERT_TRUE(o.valid) << reduce << " " << o.reason;
+      EXPECT_NEAR(o.e2_m, truth.err.e2, 3e-3) << reduce;
+      EXPECT_NEAR(o.e3_rad, truth.err.e3, 0.5 * kDeg) << reduce;
+      EXPECT_NEAR(o.rho_fit_1_m, 1.5, 0.15) << reduce;
+      EXPECT_NEAR(o.tape_width_m, 0.05, 4e-3) << reduce;
+    }
+  }
+  const DecodedFrame half = decode_frame(test::jpeg_view(jpg), DecodeLimits{});
+  ASSERT_TRUE(half.ok);
+  EXPECT_EQ(half.scale, 2);
+  EXPECT_EQ(half.bgr.cols, 640);
+  EXPECT_EQ(half.width_px, 1280);
+}
+
 TEST(Pipeline, DeterministicForTheSameInputs) {
   const TaggedScene t = s_curve();
   const Drive a = drive(t, VisionConfig{}, 0.8, 1.4, 0.03);

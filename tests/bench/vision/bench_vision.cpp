@@ -1,0 +1,164 @@
+// Vision pipeline cost per frame, beside a bare JPEG decode and the raw libapriltag
+// detector on the same frames in the same run, at 640x480 and 1280x720. Frames: the
+// simulator's renderer along the u_path (JPEG q85, as vehicle_io sends them). Prints
+// median and p99 per stage and the ratios; one thread (the pipeline's design point).
+//   bench_vision [frames=120] [repeats=3]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+extern "C" {
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+}
+
+#include "common/scenario/scenario.hpp"
+#include "services/vehicle_io/core/render/renderer.hpp"
+#include "services/vision/core/vision_pipeline.hpp"
+
+namespace {
+
+using namespace cohelm;
+using Clock = std::chrono::steady_clock;
+
+struct Figures {
+  double median_ms;
+  double p99_ms;
+};
+
+Figures time_all(const std::vector<std::vector<std::uint8_t>>& frames, int repeats,
+                 const std::function<void(std::size_t)>& f) {
+  std::vector<double> ms;
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const auto t0 = Clock::now();
+      f(i);
+      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  return {ms[ms.size() / 2],
+          ms[std::min(ms.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(ms.size())))]};
+}
+
+// The library as shipped (its defaults but quad_decimate 2, one thread), for comparison
+// with the tuned detector inside the pipeline.
+struct RawApriltag {
+  apriltag_family_t* fam = tag36h11_create();
+  apriltag_detector_t* td = apriltag_detector_create();
+  RawApriltag() {
+    apriltag_detector_add_family_bits(td, fam, 1);
+    td->quad_decimate = 2.0f;
+    td->nthreads = 1;
+  }
+  ~RawApriltag() {
+    apriltag_detector_destroy(td);
+    tag36h11_destroy(fam);
+  }
+  RawApriltag(const RawApriltag&) = delete;
+  RawApriltag& operator=(const RawApriltag&) = delete;
+  int detect(const cv::Mat& gray) {
+    image_u8_t im{gray.cols, gray.rows, static_cast<int>(gray.step[0]), gray.data};
+    zarray_t* d = apriltag_detector_detect(td, &im);
+    const int n = zarray_size(d);
+    apriltag_detections_destroy(d);
+    return n;
+  }
+};
+
+void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) {
+  const geometry::CameraModel cam = geometry::CameraModel::from_fov(w, h, 80.0 * geometry::kPi / 180.0);
+  const vehicle_io::SurfaceRenderer renderer(sc, cam, vehicle_io::RenderOptions{});
+  std::vector<std::vector<std::uint8_t>> jpgs;
+  std::vector<cv::Mat> grays;
+  cv::Mat img;
+  for (int i = 0; i < n_frames; ++i) {
+    // Spread over the whole path (tags, arcs and gaps included), with some heading error.
+    const double s = (i + 0.5) * sc.path.length() / n_frames;
+    geometry::Pose2 q = sc.path.pose_at(s);
+    q.theta += 0.3 * std::sin(1.7 * s);
+    renderer.render(q, 0.7, static_cast<std::uint64_t>(i), img);
+    jpgs.emplace_back();
+    vehicle_io::encode_jpeg(img, 85, jpgs.back());
+    cv::Mat g;
+    cv::cvtColor(cv::imdecode(jpgs.back(), cv::IMREAD_COLOR), g, cv::COLOR_BGR2GRAY);
+    grays.push_back(g);
+  }
+  vision::VisionConfig cfg;
+  cfg.tape.colour = vision::TapeColour::from_bgr(sc.colours.tape.b, sc.colours.tape.g, sc.colours.tape.r);
+  cfg.tape.tape_width_m = sc.tape_width_m;
+  vision::TagTable table;
+  for (const scenario::Tag& t : sc.tags) table.tags.push_back({t.id, t.curvature_after_1_m});
+  const auto view = [&](std::size_t i) { return vision::FrameView{jpgs[i], vision::Encoding::kJpeg, w, h}; };
+
+  std::size_t sink = 0;
+  const Figures decode = time_all(jpgs, repeats, [&](std::size_t i) {
+    sink += static_cast<std::size_t>(cv::imdecode(jpgs[i], cv::IMREAD_COLOR).cols);
+  });
+  RawApriltag raw;
+  const Figures raw_tags =
+      time_all(jpgs, repeats, [&](std::size_t i) { sink += static_cast<std::size_t>(raw.detect(grays[i])); });
+  vision::TagDetector tuned(cfg.tags);
+  const Figures tuned_tags =
+      time_all(jpgs, repeats, [&](std::size_t i) { sink += tuned.detect(grays[i]).size(); });
+  std::vector<cv::Mat> bgrs;
+  for (const auto& j : jpgs) bgrs.push_back(cv::imdecode(j, cv::IMREAD_COLOR));
+  vision::TapeDetector tape(cfg.tape);
+  int tape_ok = 0;
+  const Figures tape_fig = time_all(jpgs, repeats, [&](std::size_t i) {
+    tape_ok += tape.detect(bgrs[i], cam, 0.7, {}).status == vision::ObservationStatus::kOk ? 1 : 0;
+  });
+  vision::VisionPipeline every(cfg);
+  std::int64_t t_ns = 0;
+  const Figures full = time_all(jpgs, repeats, [&](std::size_t i) {
+    sink += every.process(view(i), cam, 0.7, table, t_ns += 33'000'000).tag_ids.size();
+  });
+  cfg.tag_every_n_frames = 3;
+  vision::VisionPipeline third(cfg);
+  const Figures full3 = time_all(jpgs, repeats, [&](std::size_t i) {
+    sink += third.process(view(i), cam, 0.7, table, t_ns += 33'000'000).tag_ids.size();
+  });
+
+  std::printf(
+      "\n%dx%d, %d frames x %d repeats (JPEG q85, mean %zu bytes); tape found in %d of %d runs\n", w, h,
+      n_frames, repeats,
+      [&] {
+        std::size_t b = 0;
+        for (const auto& j : jpgs) b += j.size();
+        return b / jpgs.size();
+      }(),
+      tape_ok, n_frames * repeats);
+  std::printf("  %-44s %8s %8s %8s\n", "stage", "median", "p99", "x decode");
+  const auto row = [&](const char* name, Figures f) {
+    std::printf("  %-44s %6.3f ms %6.3f ms %6.2f\n", name, f.median_ms, f.p99_ms,
+                f.median_ms / decode.median_ms);
+  };
+  row("bare JPEG decode (cv::imdecode, colour)", decode);
+  row("raw libapriltag (defaults, decimate 2)", raw_tags);
+  row("tuned TagDetector (decimate 2, wb diff 20)", tuned_tags);
+  row("tape detector on the full-size image", tape_fig);
+  row("process(): decode + tape + tags every frame", full);
+  row("process(): decode + tape + tags every 3rd", full3);
+  std::printf("  process() / (decode + raw apriltag) = %.2f\n",
+              full.median_ms / (decode.median_ms + raw_tags.median_ms));
+  if (sink == 42) std::printf(" ");  // keeps the work observable
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int frames = argc > 1 ? std::max(1, std::atoi(argv[1])) : 120;
+  const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
+  const scenario::Scenario sc = scenario::load_scenario(scenario::find_scenario("u_path"));
+  run(sc, 640, 480, frames, repeats);
+  run(sc, 1280, 720, frames, repeats);
+  return 0;
+}
