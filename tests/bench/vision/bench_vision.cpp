@@ -104,11 +104,13 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
     sink += static_cast<std::size_t>(cv::imdecode(jpgs[i], cv::IMREAD_COLOR).cols);
   });
   RawApriltag raw;
-  const Figures raw_tags =
-      time_all(jpgs, repeats, [&](std::size_t i) { sink += static_cast<std::size_t>(raw.detect(grays[i])); });
+  std::size_t n_raw = 0;
+  std::size_t n_tuned = 0;
+  const Figures raw_tags = time_all(
+      jpgs, repeats, [&](std::size_t i) { n_raw += static_cast<std::size_t>(raw.detect(grays[i])); });
   vision::TagDetector tuned(cfg.tags);
   const Figures tuned_tags =
-      time_all(jpgs, repeats, [&](std::size_t i) { sink += tuned.detect(grays[i]).size(); });
+      time_all(jpgs, repeats, [&](std::size_t i) { n_tuned += tuned.detect(grays[i]).size(); });
   std::vector<cv::Mat> bgrs;
   for (const auto& j : jpgs) bgrs.push_back(cv::imdecode(j, cv::IMREAD_COLOR));
   vision::TapeDetector tape(cfg.tape);
@@ -147,8 +149,8 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   row("tape detector on the full-size image", tape_fig);
   row("process(): decode + tape + tags every frame", full);
   row("process(): decode + tape + tags every 3rd", full3);
-  std::printf("  process() / (decode + raw apriltag) = %.2f\n",
-              full.median_ms / (decode.median_ms + raw_tags.median_ms));
+  std::printf("  process() / (decode + raw apriltag) = %.2f; tags found: raw %zu, tuned %zu\n",
+              full.median_ms / (decode.median_ms + raw_tags.median_ms), n_raw, n_tuned);
   if (sink == 42) std::printf(" ");  // keeps the work observable
 }
 
