@@ -19,8 +19,9 @@ struct ControlParams {
   /// heading gain near the path (u ~ c0 K3 e3). Default 1, range (0, 100], 1/s.
   double c0_1_s{1.0};
   /// alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward
-  /// the path. Default 3, range (0, 50], 1/m.
-  double alpha_1_m{3.0};
+  /// the path. Default 6 (e2 decays with time constant 1/(alpha V) = 0.8 s at 0.2 m/s;
+  /// 3 left the curves to the operator for too long in the simulated study), range (0, 50], 1/m.
+  double alpha_1_m{6.0};
   /// |beta| limit. Default 0.8 (46 deg), range (0, 1.5], rad.
   double beta_max_rad{0.8};
   /// Adds the yaw rate that keeps e3 constant on a curve (u_ff = rho V cos beta /

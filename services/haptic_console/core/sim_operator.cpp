@@ -45,6 +45,8 @@ void validate(const OperatorParams& p) {
   require(in_range(p.agree_dwell_s, 0.0, 10.0), kWhere, "agree_dwell_s must be in [0, 10]");
   require(p.assist_off_after_s > 0.0, kWhere, "assist_off_after_s must be > 0");
   require(in_range(p.assist_off_hold_s, 0.0, 60.0), kWhere, "assist_off_hold_s must be in [0, 60]");
+  require(p.concern_e2_m > 0.0 && p.concern_e2_m <= 1.0, kWhere, "concern_e2_m must be in (0, 1]");
+  require(p.concern_e3_rad > 0.0 && p.concern_e3_rad <= 3.15, kWhere, "concern_e3_rad must be in (0, pi]");
   require(in_range(p.cruise_speed_m_s, 0.0, 1.0), kWhere, "cruise_speed_m_s must be in [0, 1]");
   require(in_range(p.curve_slowdown_m, 0.0, 5.0), kWhere, "curve_slowdown_m must be in [0, 5]");
   require(in_range(p.error_slowdown_1_m, 0.0, 20.0), kWhere, "error_slowdown_1_m must be in [0, 20]");
@@ -227,16 +229,22 @@ void SimOperator::update_glance(double t_s, double dt_s, const Percept& seen) {
   }
 }
 
-void SimOperator::update_cooperation(double dt_s, const OperatorInputs& in) {
+void SimOperator::update_cooperation(double dt_s, const OperatorInputs& in, const Percept& seen) {
   const bool assisted = in.assist.mode == ControlMode::kCooperative && in.assist.active;
   if (!assisted) {
     intervening_ = false;
     disagree_timer_s_ = 0.0;
     agree_timer_s_ = 0.0;
   } else {
+    // A practised operator trusts the guidance while the vehicle stays on the tape: it
+    // takes over when it would steer differently AND what it sees looks wrong (the paper's
+    // participants had 15-20 min of practice in CC). Without the outcome condition every
+    // anticipation at a curve entrance, where a previewing human turns earlier than the
+    // law, became a take-over and then an assist-off press.
     const double disagreement = std::abs(phi_cmd_ - in.assist.phi_d_rad);
-    disagree_timer_s_ = disagreement > p_.disagree_rad ? disagree_timer_s_ + dt_s : 0.0;
-    agree_timer_s_ = disagreement < p_.agree_rad ? agree_timer_s_ + dt_s : 0.0;
+    const bool concerned = std::abs(seen.e2_m) > p_.concern_e2_m || std::abs(seen.e3_rad) > p_.concern_e3_rad;
+    disagree_timer_s_ = disagreement > p_.disagree_rad && concerned ? disagree_timer_s_ + dt_s : 0.0;
+    agree_timer_s_ = disagreement < p_.agree_rad || !concerned ? agree_timer_s_ + dt_s : 0.0;
     if (!intervening_ && disagree_timer_s_ >= p_.disagree_dwell_s) intervening_ = true;
     if (intervening_ && agree_timer_s_ >= p_.agree_dwell_s) intervening_ = false;
   }
@@ -316,7 +324,7 @@ OperatorOutputs SimOperator::step(double dt_s, const OperatorInputs& in) {
   omega = std::clamp(attention_ * omega, -omega_max, omega_max);
   phi_cmd_ += lowpass_gain(dt_s, p_.neuromuscular_tc_s) * (yaw_.phi(omega) - phi_cmd_);
 
-  update_cooperation(dt_s, in);
+  update_cooperation(dt_s, in, seen);
   const double engagement = (!assisted || intervening_) ? 1.0 : 0.0;
   out.hand_force_n = arm_.step(dt_s, phi_cmd_, engagement, in.stick);
   out.hand_inertia_kg_m2 = p_.arm.inertia_kg_m2;

@@ -158,6 +158,12 @@ struct OperatorParams {
   double agree_rad{0.05};
   /// ... after lasting this long; default 0.5, range [0, 10], s.
   double agree_dwell_s{0.5};
+  /// Trust: a stick disagreement alone does not make it take over; it does so only while
+  /// what it sees also looks wrong: |e2| above this (the vehicle leaving the tape) ...
+  /// default 0.03, range (0, 1], m.
+  double concern_e2_m{0.03};
+  /// ... or |e3| above this; default 0.2, range (0, pi], rad.
+  double concern_e3_rad{0.2};
   /// Intervening this long makes it hold the assist-off button; default 5, range (0, inf], s
   /// (infinity: never).
   double assist_off_after_s{5.0};
@@ -239,7 +245,7 @@ class SimOperator {
   bool in_view(const geometry::Pose2& q, geometry::Vec2 p_world, double margin_m = 0.0) const;
   void update_glance(double t_s, double dt_s, const Percept& seen);
   void finish_glance(double t_s);
-  void update_cooperation(double dt_s, const OperatorInputs& in);
+  void update_cooperation(double dt_s, const OperatorInputs& in, const Percept& seen);
   double wanted_speed(const Percept& seen) const;
 
   OperatorParams p_;

@@ -71,7 +71,7 @@ TEST(TranslationDirection, PointsAtThePathForwardAndReversing) {
   }
   EXPECT_DOUBLE_EQ(translation_direction(5.0, 0.2, p), p.beta_max_rad);
   EXPECT_DOUBLE_EQ(translation_direction(5.0, -0.2, p), -p.beta_max_rad);
-  EXPECT_DOUBLE_EQ(translation_direction(0.1, 0.2, p), std::atan(0.3));
+  EXPECT_DOUBLE_EQ(translation_direction(0.1, 0.2, p), std::atan(p.alpha_1_m * 0.1));
 }
 
 TEST(Clf, LgZeroOnlyAtAlignedHeadingAndThenLfNegative) {
