@@ -203,8 +203,11 @@ TEST(SimOperatorCC, SteersItselfWhereTheAssistanceIsOff) {
 }
 
 // CC with guidance that is silently wrong (it always pulls to +0.3 rad, at 15 N/rad): the
-// operator overpowers the saturated motor within a second, and after assist_off_after_s of fighting it holds
-// the assistance-off button. Measured: intervenes at 0.5 s, button at 5.5 s, max |e2| 2.1 cm.
+// operator trusts the guidance until what it sees looks wrong (|e2| > concern_e2_m or
+// |e3| > concern_e3_rad), then overpowers the saturated motor, and after assist_off_after_s
+// of fighting it holds the assistance-off button. Measured: intervenes at 1.55 s, button at
+// 6.55 s, max |e2| 9.9 cm (without the trust condition: 0.5 s and 2.1 cm, but it then also
+// fought correct guidance at every curve entrance).
 TEST(SimOperatorCC, OverridesWrongGuidanceAndSwitchesItOff) {
   RunConfig rc;
   rc.duration_s = 30.0;
@@ -225,12 +228,13 @@ TEST(SimOperatorCC, OverridesWrongGuidanceAndSwitchesItOff) {
   RecordProperty("first_intervention_s", std::to_string(first_intervention));
   RecordProperty("first_button_s", std::to_string(first_button));
   RecordProperty("max_e2_m", std::to_string(st.max_abs_e2_m));
-  // It disagrees from the first cycle on (it wants the centre, the motor pulls left).
-  EXPECT_GE(first_intervention, p.disagree_dwell_s - 2e-3);
-  EXPECT_LT(first_intervention, 1.5);
+  // It disagrees from the first cycle on (it wants the centre, the motor pulls left), but
+  // takes over only once the heading error it sees exceeds its concern, plus the dwell.
+  EXPECT_GE(first_intervention, p.disagree_dwell_s + 0.5);
+  EXPECT_LT(first_intervention, 2.5);
   EXPECT_NEAR(first_button, first_intervention + p.assist_off_after_s, 0.01);
   EXPECT_GT(st.max_abs_hand_n, 3.5);  // it pushes harder than the motor can
-  EXPECT_LT(st.max_abs_e2_m, 0.035);
+  EXPECT_LT(st.max_abs_e2_m, 0.15);
 }
 
 // Targets beside the U at both ends of the arc: each is glanced at once, fully (1.1 s for
