@@ -1,0 +1,508 @@
+#include "services/control/control_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <optional>
+#include <string_view>
+#include <thread>
+#include <tuple>
+#include <type_traits>
+#include <vector>
+
+#include "common/dds/json.hpp"
+#include "common/dds/typed.hpp"
+#include "common/geometry/frames.hpp"
+#include "services/control/core/control_core.hpp"
+
+namespace cohelm::control {
+
+void describe(config::Binder& b, Config& c) {
+  b.num("control.rate_hz", c.rate_hz, 5.0, 500.0, "Hz",
+        "control cycle and publication rate of command, guidance and status; the period must be at most "
+        "half of timeouts.operator_timeout_s");
+  b.text("control.default_mode", c.default_mode,
+         "mode after start; OperatorInput.mode_request switches it at run time", {"mc", "cc"});
+  b.num("control.depth_setpoint_m", c.depth_setpoint_m, -1.0, 300.0, "m",
+        "depth setpoint sent with every command, positive down; < 0 sends -1: hold the current depth");
+  b.num("control.fault_log_quiet_s", c.fault_log_quiet_s, 0.05, 600.0, "s",
+        "a rejected-input fault (topic, kind, field) is logged once per burst; a burst ends after this long "
+        "without that fault (every dropped sample is counted in status.inputs_dropped)");
+
+  // Each key's last part is the ControlParams field, so that validate_params() messages
+  // and the core README name the same thing. Bounds marked (> 0) are open at 0:
+  // core_params() rejects 0 with the key's name.
+  ControlParams& p = c.law;
+  b.num("law.k2_1_m2", p.k2_1_m2, 0.0, 100.0, "1/m^2",
+        "K2, weight of e2^2 in V0 = K2 e2^2/2 + K3 e3^2/2 (> 0)");
+  b.num("law.k3_1_rad2", p.k3_1_rad2, 0.0, 100.0, "1/rad^2", "K3, weight of e3^2 in V0 (> 0)");
+  b.num("law.c0_1_s", p.c0_1_s, 0.0, 100.0, "1/s",
+        "c0 of the Sontag-type gain p; heading gain near the path (> 0)");
+  b.num("law.alpha_1_m", p.alpha_1_m, 0.0, 50.0, "1/m",
+        "alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path (> 0)");
+  b.num("law.beta_max_rad", p.beta_max_rad, 0.0, 1.5, "rad", "limit of |beta| (> 0)");
+  b.flag("law.curvature_feedforward", p.curvature_feedforward,
+         "add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)");
+  b.num(
+      "law.feedforward_fade_rad", p.feedforward_fade_rad, 0.01, 0.5 * (0.5 * geometry::kPi - 0.01), "rad",
+      "the feedforward fades out over this last part of the e3 range of D; at most (pi/2 - e3_margin_rad)/2");
+  b.num("law.e3_margin_rad", p.e3_margin_rad, 0.01, 1.0, "rad",
+        "the law is evaluated with |e3| clamped to pi/2 - e3_margin_rad (domain D)");
+  b.num("law.curvature_margin", p.curvature_margin, 0.01, 0.9, "1",
+        "the law is evaluated with e2 clamped so that 1 + rho e2 / cos e3 >= this (domain D)");
+
+  b.num("limits.v_max_m_s", p.v_max_m_s, 0.0, 2.0, "m/s",
+        "limit of |v_xi| and |v_eta|; the translation is scaled keeping its direction (> 0)");
+  b.num("limits.omega_max_rad_s", p.omega_max_rad_s, 0.0, 3.0, "rad/s",
+        "limit of |omega| and |u|, and the saturation value of h (> 0)");
+
+  b.num("stick.phi_max_rad", p.phi_max_rad, 0.0, 1.5, "rad",
+        "lateral stick angle at which h reaches omega_max (> 0)");
+  b.num("stick.phi_deadband_rad", p.phi_deadband_rad, 0.0, 0.75, "rad",
+        "|phi_y| below this gives h = 0; at most phi_max_rad / 2");
+  b.num("stick.stick_rounding", p.stick_rounding, 0.01, 0.5, "1",
+        "fraction of the live travel rounded quadratically at each end of h");
+
+  b.num("guidance.guidance_bridge_rad_s", p.guidance_bridge_rad_s, 0.0, 0.3, "rad/s",
+        "|u| below this maps to a straight ramp of stick targets (continuous phi_d at u = 0); at most "
+        "omega_max_rad_s / 10; 0: exact inverse");
+  b.num("guidance.guidance_kp_n_rad", p.guidance_kp_n_rad, 0.0, 100.0, "N/rad",
+        "guidance stiffness toward phi_d, scaled by the blend weight");
+  b.num("guidance.guidance_kd_n_s_rad", p.guidance_kd_n_s_rad, 0.0, 10.0, "N s/rad",
+        "guidance damping of the stick rate, scaled by the blend weight");
+
+  b.num("timeouts.operator_timeout_s", p.operator_timeout_s, 0.0, 5.0, "s",
+        "operator input received longer ago than this: dead man, zero command (> 0)");
+  b.num("timeouts.path_timeout_s", p.path_timeout_s, 0.0, 5.0, "s",
+        "path observation received longer ago than this: assistance off, reason PATH_STALE (> 0)");
+  b.num("timeouts.vehicle_timeout_s", p.vehicle_timeout_s, 0.0, 10.0, "s",
+        "vehicle state received longer ago than this: assistance off, reason NO_VEHICLE (> 0)");
+  b.num("timeouts.future_tolerance_s", p.future_tolerance_s, 0.0, 1.0, "s",
+        "a sample stamped further ahead than this counts as stale (the node stamps by receive time)");
+
+  b.num("blend.blend_time_s", p.blend_time_s, 0.0, 10.0, "s",
+        "assistance weight 0 -> 1 over this time after (re-)engaging; 0 switches at once");
+  b.num("blend.fade_out_s", p.fade_out_s, 0.0, 5.0, "s",
+        "assistance weight 1 -> 0 over this time when it turns off; 0 switches at once");
+  b.num("blend.dt_max_s", p.dt_max_s, 0.0, 1.0, "s",
+        "longest time step the blend advances by in one cycle (> 0)");
+
+  b.num("inputs.speed_input_max_m_s", p.speed_input_max_m_s, 0.0, 5.0, "m/s",
+        "|OperatorInput.speed_m_s| accepted; larger is dropped (> 0)");
+  b.num("inputs.e2_input_max_m", p.e2_input_max_m, 0.0, 20.0, "m",
+        "|PathObservation.e2_m| accepted on a valid observation (> 0)");
+  b.num("inputs.rho_input_max_1_m", p.rho_input_max_1_m, 0.0, 100.0, "1/m",
+        "|PathObservation.rho_1_m| accepted on a valid observation (> 0)");
+  b.num("inputs.phi_input_max_rad", p.phi_input_max_rad, 0.0, 3.2, "rad",
+        "|OperatorInput.phi_y_rad| accepted; at least phi_max_rad");
+
+  dds::describe(b, c.qos);
+  dds::topics::describe(b, c.topics);
+}
+
+namespace {
+
+// The key that binds a ControlParams field (keys end in ".<field>").
+std::string key_of_field(const std::string& field) {
+  Config scratch;
+  config::Binder b;
+  describe(b, scratch);
+  for (const config::Entry& e : b.entries()) {
+    const std::size_t dot = e.key.rfind('.');
+    if (dot != std::string::npos && e.key.compare(dot + 1, std::string::npos, field) == 0) return e.key;
+  }
+  return field;
+}
+
+}  // namespace
+
+ControlParams core_params(const Config& c) {
+  ControlParams p = c.law;
+  p.initial_mode = c.default_mode == "cc" ? Mode::kCc : Mode::kMc;
+  const std::string err = validate_params(p);
+  if (!err.empty()) {
+    const std::size_t colon = err.find(':');
+    const std::string field = err.substr(0, colon);
+    throw config::ConfigError(key_of_field(field) + (colon == std::string::npos ? err : err.substr(colon)));
+  }
+  // The dead man can only act on cycle boundaries: at least two cycles per timeout.
+  if (1.0 / c.rate_hz > 0.5 * p.operator_timeout_s) {
+    throw config::ConfigError("control.rate_hz: " + std::to_string(c.rate_hz) +
+                              " Hz is too slow for timeouts.operator_timeout_s = " +
+                              std::to_string(p.operator_timeout_s) + " s (period at most half the timeout)");
+  }
+  return p;
+}
+
+namespace {
+
+using OperatorMsg = cohelm_input_OperatorInput;
+using PathMsg = cohelm_perception_PathObservation;
+using VehicleMsg = cohelm_vehicle_VehicleState;
+using MissionMsg = cohelm_mission_PathMap;
+
+// The core mirrors the IDL enums in order, so the node converts with static_cast.
+template <class E>
+constexpr std::string_view idl_name(std::size_t i) {
+  return msgs::EnumInfo<E>::names[i];
+}
+static_assert(msgs::EnumInfo<cohelm_control_Mode>::names.size() == static_cast<std::size_t>(Mode::kCc) + 1);
+static_assert(idl_name<cohelm_control_Mode>(static_cast<std::size_t>(Mode::kCc)) == "MODE_CC");
+static_assert(msgs::EnumInfo<cohelm_control_AssistReason>::names.size() ==
+              static_cast<std::size_t>(AssistReason::kNoVehicle) + 1);
+static_assert(idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(AssistReason::kPathInvalid)) ==
+              "ASSIST_PATH_INVALID");
+static_assert(idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(AssistReason::kPathStale)) ==
+              "ASSIST_PATH_STALE");
+static_assert(idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(AssistReason::kDeadman)) ==
+              "ASSIST_DEADMAN");
+static_assert(msgs::EnumInfo<cohelm_input_ModeRequest>::names.size() ==
+              static_cast<std::size_t>(ModeRequest::kCc) + 1);
+static_assert(idl_name<cohelm_input_ModeRequest>(static_cast<std::size_t>(ModeRequest::kCc)) ==
+              "MODE_REQUEST_CC");
+
+std::string_view reason_name(AssistReason r) {
+  return idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(r)).substr(7);  // drop "ASSIST_"
+}
+std::string_view mode_name(Mode m) {
+  return idl_name<cohelm_control_Mode>(static_cast<std::size_t>(m)).substr(5);  // drop "MODE_"
+}
+std::string_view fault_name(InputFault f) {
+  return f == InputFault::kNonFinite ? "non-finite" : (f == InputFault::kOutOfRange ? "out-of-range" : "no");
+}
+
+// The first non-finite floating-point field or out-of-range enum of a sample's top level
+// (the core's checks then test the ranges of the fields it uses).
+template <class T>
+InputCheck first_bad_field(const T& m) {
+  InputCheck c;
+  msgs::Reflect<T>::fields(m, [&](const char* name, const auto& f) {
+    using F = std::decay_t<decltype(f)>;
+    if (!c.ok()) return;
+    if constexpr (std::is_floating_point_v<F>) {
+      if (!std::isfinite(f)) c = {InputFault::kNonFinite, name};
+    } else if constexpr (dds::ReflectedEnum<F>) {
+      const auto i = static_cast<long long>(f);
+      if (i < 0 || i >= static_cast<long long>(msgs::EnumInfo<F>::names.size()))
+        c = {InputFault::kOutOfRange, name};
+    }
+  });
+  return c;
+}
+
+OperatorSample to_sample(const OperatorMsg& m, std::int64_t recv_ns) {
+  OperatorSample s;
+  s.stamp_ns = recv_ns;
+  s.stick_x = m.stick_x;
+  s.phi_y_rad = m.phi_y_rad;
+  s.speed_m_s = m.speed_m_s;
+  s.assist_off = m.assist_off;
+  // first_bad_field() has rejected unknown values before this cast.
+  s.mode_request = static_cast<ModeRequest>(m.mode_request);
+  s.device_ok = m.device_ok;
+  return s;
+}
+
+PathSample to_sample(const PathMsg& m, std::int64_t recv_ns) {
+  return {recv_ns, m.valid, m.e2_m, m.e3_rad, m.rho_1_m};
+}
+
+// Which input a fault came from; part of the burst key.
+enum class Source : std::uint8_t { kOperator, kPath, kVehicle, kMission, kOutput, kLoop };
+
+// Remembers when each kind of event last happened, to log only the first of a burst. The
+// kinds are few (topic x fault x field names from static strings), so the map stays small.
+class BurstLimiter {
+ public:
+  using Key = std::tuple<Source, InputFault, std::string_view>;
+  explicit BurstLimiter(double quiet_s) : quiet_s_(quiet_s) {}
+  /// True when `key` was not seen in the last quiet_s (a burst starts: log it).
+  bool first_of_burst(const Key& key, double now_s) {
+    auto [it, inserted] = last_s_.try_emplace(key, now_s);
+    const bool starts = inserted || now_s - it->second > quiet_s_;
+    it->second = now_s;
+    return starts;
+  }
+
+ private:
+  double quiet_s_;
+  std::map<Key, double> last_s_;
+};
+
+class ControlNode {
+ public:
+  ControlNode(runtime::Context& ctx, const Config& cfg, const ControlParams& params)
+      : ctx_(ctx),
+        cfg_(cfg),
+        core_(params),
+        prev_drain_ns_(runtime::mono_ns()),
+        op_r_(ctx.participant(), cfg.topics.operator_input, dds::Profile::Command, cfg.qos),
+        path_r_(ctx.participant(), cfg.topics.vision_path, dds::Profile::Command, cfg.qos),
+        vehicle_r_(ctx.participant(), cfg.topics.vehicle_state, dds::Profile::Sensor, cfg.qos),
+        mission_r_(ctx.participant(), cfg.topics.mission_path, dds::Profile::Latched, cfg.qos),
+        cmd_w_(ctx.participant(), cfg.topics.control_command, dds::Profile::Command, cfg.qos),
+        guidance_w_(ctx.participant(), cfg.topics.control_guidance, dds::Profile::Command, cfg.qos),
+        status_w_(ctx.participant(), cfg.topics.control_status, dds::Profile::Sensor, cfg.qos),
+        bursts_(cfg.fault_log_quiet_s),
+        cycle_ms_(static_cast<std::size_t>(std::ceil(cfg.rate_hz)), 0.0) {}
+
+  int spin() {
+    const ControlParams& p = core_.params();
+    ctx_.log().info(
+        "mode {} at {} Hz; operator timeout {} s, path {} s, vehicle {} s; depth {}",
+        mode_name(p.initial_mode), cfg_.rate_hz, p.operator_timeout_s, p.path_timeout_s, p.vehicle_timeout_s,
+        cfg_.depth_setpoint_m < 0.0 ? std::string("hold") : std::to_string(cfg_.depth_setpoint_m) + " m");
+    runtime::RateLoop loop(cfg_.rate_hz);
+    std::uint64_t overruns_seen = 0;
+    while (loop.next(ctx_)) {
+      const std::int64_t now_ns = runtime::mono_ns();
+      const double now_s = static_cast<double>(now_ns) * 1e-9;
+      // The window is one cycle long, so work_max_ms is the previous cycle's work time.
+      runtime::CycleStats& st = loop.stats();
+      cycle_ms_[cycle_i_] = st.work_max_ms;
+      cycle_i_ = (cycle_i_ + 1) % cycle_ms_.size();
+      if (st.overruns > overruns_seen &&
+          bursts_.first_of_burst({Source::kLoop, InputFault::kNone, "cycle"}, now_s)) {
+        ctx_.log().warn("control cycle overran its {:.1f} ms period: {:.2f} ms ({} overruns so far)",
+                        loop.period_s() * 1e3, st.work_max_ms, st.overruns);
+      }
+      overruns_seen = st.overruns;
+      st.reset_window();
+
+      drain(prev_drain_ns_, now_s);
+      prev_drain_ns_ = now_ns;
+      watch_endpoints();
+      const ControlOutputs out = core_.step(in_, now_ns);
+      publish(out, now_s);
+      log_changes(out.status);
+    }
+    return 0;
+  }
+
+ private:
+  // Takes everything that arrived since the previous drain. recv_ns: that drain's time,
+  // a lower bound of every such sample's arrival (see the header).
+  void drain(std::int64_t recv_ns, double now_s) {
+    const ControlParams& p = core_.params();
+    op_r_.take_each([&](const OperatorMsg& m, const dds_sample_info_t& si) {
+      InputCheck c = first_bad_field(m);
+      const OperatorSample s = c.ok() ? to_sample(m, recv_ns) : OperatorSample{};
+      if (c.ok()) c = check_operator(s, p);
+      if (!c.ok()) return drop(Source::kOperator, c, now_s);
+      in_.op = s;
+      op_writer_ = si.publication_handle;
+    });
+    path_r_.take_each([&](const PathMsg& m, const dds_sample_info_t& si) {
+      InputCheck c = first_bad_field(m);
+      const PathSample s = to_sample(m, recv_ns);
+      if (c.ok()) c = check_path(s, p);
+      if (!c.ok()) return drop(Source::kPath, c, now_s);
+      in_.path = s;
+      path_writer_ = si.publication_handle;
+    });
+    vehicle_r_.take_each([&](const VehicleMsg& m, const dds_sample_info_t&) {
+      const InputCheck c = first_bad_field(m);
+      if (!c.ok()) return drop(Source::kVehicle, c, now_s);
+      in_.vehicle = VehicleSample{recv_ns};
+    });
+    mission_r_.take_each([&](const MissionMsg& m, const dds_sample_info_t&) {
+      InputCheck c = first_bad_field(m);
+      if (c.ok() && !dds::all_finite(m)) c = {InputFault::kNonFinite, "segments/gaps/tags/targets"};
+      if (!c.ok()) return drop(Source::kMission, c, now_s);
+      on_mission(m);
+    });
+  }
+
+  void drop(Source src, const InputCheck& c, double now_s) {
+    if (dropped_ < UINT32_MAX) ++dropped_;
+    if (!bursts_.first_of_burst({src, c.fault, c.field}, now_s)) return;
+    ctx_.log().warn("{}: dropping samples with {} {} (logged once per burst; {} inputs dropped so far)",
+                    topic_of(src), fault_name(c.fault), c.field, dropped_);
+  }
+
+  const std::string& topic_of(Source s) const {
+    switch (s) {
+      case Source::kOperator:
+        return cfg_.topics.operator_input;
+      case Source::kPath:
+        return cfg_.topics.vision_path;
+      case Source::kVehicle:
+        return cfg_.topics.vehicle_state;
+      case Source::kMission:
+        return cfg_.topics.mission_path;
+      case Source::kOutput:
+      case Source::kLoop:
+        break;
+    }
+    return cfg_.topics.control_command;
+  }
+
+  // The core needs nothing from the mission; the node checks that its limits suit the
+  // path's tightest arc and says so once per new map.
+  void on_mission(const MissionMsg& m) {
+    const ControlParams& p = core_.params();
+    double length_m = 0.0;
+    double k_max = 0.0;
+    for (std::uint32_t i = 0; i < m.segments._length; ++i) {
+      length_m += m.segments._buffer[i].length_m;
+      k_max = std::max(k_max, std::abs(m.segments._buffer[i].curvature_1_m));
+    }
+    for (std::uint32_t i = 0; i < m.tags._length; ++i)
+      k_max = std::max(k_max, std::abs(m.tags._buffer[i].curvature_1_m));
+    ctx_.log().info("{} '{}': {} segments, {:.2f} m, {} tags, largest |curvature| {:.3f} 1/m",
+                    cfg_.topics.mission_path, std::string(m.name, strnlen(m.name, sizeof m.name)),
+                    m.segments._length, length_m, m.tags._length, k_max);
+    if (k_max > p.rho_input_max_1_m) {
+      ctx_.log().warn(
+          "the path's curvature {:.3f} 1/m exceeds inputs.rho_input_max_1_m = {}: observations on its "
+          "tightest arcs will be dropped",
+          k_max, p.rho_input_max_1_m);
+    }
+    if (k_max * p.v_max_m_s > p.omega_max_rad_s) {
+      ctx_.log().warn(
+          "the tightest arc needs {:.3f} rad/s at limits.v_max_m_s = {} m/s, above limits.omega_max_rad_s "
+          "= {}: the vehicle cannot follow it faster than V = {:.3f} m/s",
+          k_max * p.v_max_m_s, p.v_max_m_s, p.omega_max_rad_s, p.omega_max_rad_s / k_max);
+    }
+  }
+
+  // A writer that lost liveliness or left cannot send again: forget its last sample at
+  // once instead of waiting for the timeout (the timeout stays the backstop, e.g. when two
+  // writers are lost in one cycle and the status names only the last). Other writers of
+  // the topic (a second console) do not keep a dead writer's sample alive.
+  template <class R, class S>
+  void forget_if_writer_lost(const R& reader, std::optional<S>& latest, dds_instance_handle_t writer) {
+    dds_liveliness_changed_status_t lc{};
+    dds_subscription_matched_status_t sm{};
+    const bool got_lc = dds_get_liveliness_changed_status(reader.handle(), &lc) == DDS_RETCODE_OK;
+    const bool got_sm = dds_get_subscription_matched_status(reader.handle(), &sm) == DDS_RETCODE_OK;
+    if (!latest) return;
+    const bool died = got_lc && lc.not_alive_count_change > 0 &&
+                      (lc.last_publication_handle == writer || lc.alive_count == 0);
+    const bool left = got_sm && sm.current_count_change < 0 &&
+                      (sm.last_publication_handle == writer || sm.current_count == 0);
+    if (!died && !left) return;
+    latest.reset();
+    ctx_.log().info("{}: the writer of the last sample is {}; the sample is discarded", reader.topic_name(),
+                    died ? "not alive" : "gone");
+  }
+
+  void watch_endpoints() {
+    forget_if_writer_lost(op_r_, in_.op, op_writer_);
+    forget_if_writer_lost(path_r_, in_.path, path_writer_);
+    const dds::WriterEvents ev = cmd_w_.poll_events();
+    if (ev.matched_change != 0) {
+      ctx_.log().info("{}: {} reader(s) matched", cmd_w_.topic_name(), ev.matched_current);
+    }
+  }
+
+  void publish(const ControlOutputs& o, double now_s) {
+    const std::int64_t stamp = dds::now_ns();
+    cohelm_control_VelocityCommand cmd{};
+    cmd.stamp_ns = stamp;
+    cmd.seq = ++seq_;
+    cmd.v_xi_m_s = o.command.v_xi_m_s;
+    cmd.v_eta_m_s = o.command.v_eta_m_s;
+    cmd.omega_rad_s = o.command.omega_rad_s;
+    cmd.depth_m = cfg_.depth_setpoint_m >= 0.0 ? cfg_.depth_setpoint_m : -1.0;
+    cmd.mode = static_cast<cohelm_control_Mode>(o.command.mode);
+
+    cohelm_control_HapticGuidance g{};
+    g.stamp_ns = stamp;
+    g.phi_d_rad = o.guidance.phi_d_rad;
+    g.kp_n_rad = o.guidance.kp_n_rad;
+    g.kd_n_s_rad = o.guidance.kd_n_s_rad;
+    g.active = o.guidance.active;
+    g.blend = o.guidance.blend;
+
+    const StatusOut& s = o.status;
+    cohelm_control_ControlStatus st{};
+    st.stamp_ns = stamp;
+    st.mode = static_cast<cohelm_control_Mode>(s.mode);
+    st.assist_active = s.assist_active;
+    st.reason = static_cast<cohelm_control_AssistReason>(s.reason);
+    st.blend = s.blend;
+    st.speed_m_s = s.speed_m_s;
+    st.beta_rad = s.beta_rad;
+    st.u_rad_s = s.u_rad_s;
+    st.omega_rad_s = s.omega_rad_s;
+    st.v_r_m_s = s.v_r_m_s;
+    st.v0 = s.v0;
+    st.e2_m = s.e2_m;
+    st.e3_rad = s.e3_rad;
+    st.rho_1_m = s.rho_1_m;
+    st.inputs_dropped = dropped_;
+    st.cycle_max_ms = *std::max_element(cycle_ms_.begin(), cycle_ms_.end());
+
+    // Write all three even when one fails.
+    bool ok = cmd_w_.write(cmd);
+    ok = guidance_w_.write(g) && ok;
+    ok = status_w_.write(st) && ok;
+    if (!ok && bursts_.first_of_burst({Source::kOutput, InputFault::kNone, "write"}, now_s)) {
+      ctx_.log().warn("publishing failed (errors so far: command {}, guidance {}, status {})",
+                      cmd_w_.errors(), guidance_w_.errors(), status_w_.errors());
+    }
+  }
+
+  void log_changes(const StatusOut& s) {
+    if (last_mode_ != s.mode) ctx_.log().info("mode {}", mode_name(s.mode));
+    if (last_reason_ != s.reason) {
+      if (s.reason == AssistReason::kActive) {
+        ctx_.log().info("assistance on");
+      } else if (s.reason == AssistReason::kDeadman) {
+        ctx_.log().info("dead man: operator input missing, stale, rejected or device not ok: zero command");
+      } else {
+        ctx_.log().info("assistance off: {}", reason_name(s.reason));
+      }
+    }
+    last_mode_ = s.mode;
+    last_reason_ = s.reason;
+  }
+
+  runtime::Context& ctx_;
+  const Config& cfg_;
+  ControlCore core_;
+  std::int64_t prev_drain_ns_;
+  dds::Reader<OperatorMsg> op_r_;
+  dds::Reader<PathMsg> path_r_;
+  dds::Reader<VehicleMsg> vehicle_r_;
+  dds::Reader<MissionMsg> mission_r_;
+  dds::Writer<cohelm_control_VelocityCommand> cmd_w_;
+  dds::Writer<cohelm_control_HapticGuidance> guidance_w_;
+  dds::Writer<cohelm_control_ControlStatus> status_w_;
+  ControlInputs in_;
+  dds_instance_handle_t op_writer_{0};    // writer of in_.op
+  dds_instance_handle_t path_writer_{0};  // writer of in_.path
+  BurstLimiter bursts_;
+  std::uint32_t dropped_{0};
+  std::uint32_t seq_{0};
+  std::vector<double> cycle_ms_;  // work time of the last second's cycles, ring
+  std::size_t cycle_i_{0};
+  std::optional<Mode> last_mode_;
+  std::optional<AssistReason> last_reason_;
+};
+
+}  // namespace
+
+int run(runtime::Context& ctx, const Config& cfg) {
+  ControlParams params;
+  try {
+    params = core_params(cfg);
+  } catch (const config::ConfigError&) {
+    // Workaround: runtime::detail::run_common wakes its signal thread with SIGUSR2 when
+    // the body returns, and a body that returns within a few ms of the start can do so
+    // before that thread has blocked SIGUSR2: the process then dies by the signal (exit
+    // 140) instead of exiting 2 (measured: 22 of 30 starts). Until the runtime blocks
+    // SIGUSR2 before it starts the thread, give the thread time to get there.
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    throw;
+  }
+  ControlNode node(ctx, cfg, params);
+  ctx.ready();
+  return node.spin();
+}
+
+}  // namespace cohelm::control
