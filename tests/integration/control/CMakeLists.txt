@@ -1,0 +1,10 @@
+# The control node over real DDS: the control binary started by the harness, the test
+# process as scripted publisher and subscriber. Domains 20-24 belong to these tests.
+add_library(control_it_bus STATIC control_bus.cpp)
+cohelm_warnings(control_it_bus)
+target_include_directories(control_it_bus PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(control_it_bus PUBLIC cohelm_test_harness cohelm_dds)
+
+cohelm_test(it_control_deadman SOURCES deadman_test.cpp LIBS control_it_bus DOMAIN 20 TIMEOUT 180)
+cohelm_test(it_control_assist SOURCES assist_test.cpp LIBS control_it_bus control_core DOMAIN 21 TIMEOUT 180)
+cohelm_test(it_control_inputs SOURCES inputs_test.cpp LIBS control_it_bus DOMAIN 22 TIMEOUT 180)
