@@ -29,7 +29,7 @@ struct Observation {
   bool valid{false};                                       ///< e2, e3, rho may be used
   ObservationStatus status{ObservationStatus::kBadFrame};  ///< kOk exactly when valid
   std::string reason;        ///< human-readable cause when not valid, empty when valid
-  double e2_m{0.0};          ///< lateral error, body frame, > 0: path to the vehicle's left, m
+  double e2_m{0.0};          ///< lateral error where the path crosses the eta axis, > 0: path to the left, m
   double e3_rad{0.0};        ///< theta_r - theta in [-pi, pi), > 0: path heads CCW of the vehicle, rad
   double rho_1_m{0.0};       ///< curvature at the reference point, > 0 turns left, 1/m
   bool rho_from_tag{false};  ///< rho comes from an AprilTag passed earlier (else the fallback)

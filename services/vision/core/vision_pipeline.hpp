@@ -3,8 +3,9 @@
 //   Observation obs = pipeline.process(frame, camera, h_m, tag_table, t_ns);
 //
 // process() decodes the frame under hard limits (frame_decoder.hpp), finds the tape and
-// measures e2, e3 at the vehicle's reference point (tape_detector.hpp), detects AprilTags
-// every Nth frame (tag_detector.hpp) and keeps the curvature state:
+// measures e2, e3 where it crosses the vehicle's lateral axis through the reference point
+// (the paper's reference robot, e1 = 0; tape_detector.hpp), detects AprilTags every Nth
+// frame (tag_detector.hpp) and keeps the curvature state:
 //
 // Curvature rho. Each tag of the table announces the curvature of the path after it.
 // A tag's curvature is applied when the reference point PASSES the tag: the tag's
