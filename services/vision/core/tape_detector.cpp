@@ -345,8 +345,7 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   const Vec2 ref_body = cam.offset_body_m;
   const Pixel ref_px = geometry::project_body(cam, ref_body, h_m);
   const cv::Point2f ref_pt(static_cast<float>(ref_px.u), static_cast<float>(ref_px.v));
-  int best = -1;
-  double best_dist = -1e18;
+  std::vector<int> accepted;
   int rejected = 0;
   for (std::size_t i = 0; i < contours.size(); ++i) {
     const std::vector<cv::Point>& c = contours[i];
@@ -364,33 +363,69 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
       ++rejected;
       continue;
     }
-    const double d = cv::pointPolygonTest(c, ref_pt, true);  // > 0 inside
-    if (d > best_dist) {
-      best_dist = d;
-      best = static_cast<int>(i);
+    accepted.push_back(static_cast<int>(i));
+  }
+  if (accepted.empty()) {
+    return failed(ObservationStatus::kNoPath,
+                  rejected > 0 ? "no tape-shaped region in view" : "no tape-coloured region in view");
+  }
+  // The lateral axis through the reference point is the image row through it. The piece
+  // that this row crosses nearest to the reference point is the one to measure (the
+  // nearest piece may end short of the axis, e.g. at a gap edge while the other side of
+  // the gap crosses it); without such a crossing, the piece nearest the point.
+  int best = -1;
+  cv::Point2f seed = ref_pt;
+  const int row = static_cast<int>(std::lround(ref_px.v));
+  if (row >= 0 && row < mask_.rows) {
+    const std::uint8_t* m = mask_.ptr<std::uint8_t>(row);
+    double best_du = 1e18;
+    for (int u = 0; u < mask_.cols;) {
+      if (m[u] == 0) {
+        ++u;
+        continue;
+      }
+      const int u0 = u;
+      while (u < mask_.cols && m[u] != 0) ++u;
+      const cv::Point2f mid(0.5f * static_cast<float>(u0 + u - 1), static_cast<float>(row));
+      const double du = std::abs(mid.x - ref_pt.x);
+      if (du >= best_du) continue;
+      for (int k : accepted) {
+        if (cv::pointPolygonTest(contours[static_cast<std::size_t>(k)], mid, false) >= 0.0) {
+          best_du = du;
+          best = k;
+          seed = mid;
+          break;
+        }
+      }
     }
   }
   if (best < 0) {
-    return failed(ObservationStatus::kNoPath,
-                  rejected > 0 ? "no tape-shaped region in view" : "no tape-coloured region in view");
+    double best_d = 1e18;
+    for (int k : accepted) {
+      const std::vector<cv::Point>& c = contours[static_cast<std::size_t>(k)];
+      // Nearest point of the polygon's edges (SIMPLE chains keep only the vertices).
+      for (std::size_t j = 0; j < c.size(); ++j) {
+        const cv::Point2f a(c[j]);
+        const cv::Point2f b(c[(j + 1) % c.size()]);
+        const cv::Point2f ab = b - a;
+        const float len2 = ab.dot(ab);
+        const float t = len2 > 0.0f ? std::clamp((ref_pt - a).dot(ab) / len2, 0.0f, 1.0f) : 0.0f;
+        const cv::Point2f pt = a + t * ab;
+        const double d = std::hypot(pt.x - ref_pt.x, pt.y - ref_pt.y);
+        if (d < best_d) {
+          best_d = d;
+          best = k;
+          seed = pt;
+        }
+      }
+    }
   }
   sel_.create(mask_.size(), CV_8UC1);
   sel_.setTo(0);
   cv::drawContours(sel_, contours, best, cv::Scalar(255), cv::FILLED);
   cv::bitwise_and(sel_, mask_, sel_);
 
-  // --- Initial frame from the component's moments near the reference point ---------
-  cv::Point2f seed = ref_pt;
-  if (best_dist < 0.0) {
-    double dmin = 1e18;
-    for (const cv::Point& q : contours[static_cast<std::size_t>(best)]) {
-      const double d = std::hypot(q.x - ref_px.u, q.y - ref_px.v);
-      if (d < dmin) {
-        dmin = d;
-        seed = cv::Point2f(static_cast<float>(q.x), static_cast<float>(q.y));
-      }
-    }
-  }
+  // --- Initial frame from the component's moments around the seed -----------------
   const int half = std::max(3, static_cast<int>(p.fit_half_length_m * px_per_m));
   const cv::Rect roi =
       cv::Rect(static_cast<int>(seed.x) - half, static_cast<int>(seed.y) - half, 2 * half + 1, 2 * half + 1) &

@@ -147,6 +147,22 @@ TEST(Tape, GapsAndTapeEndsAreNoPath) {
   EXPECT_EQ(past.est.status, ObservationStatus::kNoPath) << past.est.reason;
 }
 
+// Past a gap, turned 55 deg: the tape before the gap is nearer to the reference point,
+// but the lateral axis crosses the tape after it, and that crossing is the measurement.
+TEST(Tape, TheLateralAxisPicksThePieceItCrosses) {
+  test::SyntheticScene sc = line_scene();
+  sc.gaps = {{1.8, 2.1}};
+  const geometry::Pose2 q = test::pose_for(sc.path, 2.16, 0.3, 55 * kDeg);
+  const geometry::Vec2 r = q.position();  // no camera offset
+  ASSERT_LT(geometry::norm(r - sc.path.pose_at(1.8).position()),
+            geometry::norm(r - sc.path.pose_at(2.1).position()));
+  const Measured m = measure(sc, q);
+  ASSERT_EQ(m.est.status, ObservationStatus::kOk) << m.est.reason;
+  EXPECT_NEAR(m.truth.err.e2, 0.3, 1e-9);
+  EXPECT_NEAR(m.est.e2_m, 0.3, 3e-3);
+  EXPECT_NEAR(m.est.e3_rad, 55 * kDeg, 0.5 * kDeg);
+}
+
 TEST(Tape, TapeCutByTheImageBorderIsOutOfView) {
   const test::SyntheticScene sc = line_scene();
   // The tape's centre line 0.575 m to the left: only its inner edge is inside the image.
