@@ -9,7 +9,7 @@ law:
   k2_1_m2: 1  # [0, 100] 1/m^2; K2, weight of e2^2 in V0 = K2 e2^2/2 + K3 e3^2/2 (> 0)
   k3_1_rad2: 1  # [0, 100] 1/rad^2; K3, weight of e3^2 in V0 (> 0)
   c0_1_s: 1  # [0, 100] 1/s; c0 of the Sontag-type gain p; heading gain near the path (> 0)
-  alpha_1_m: 3  # [0, 50] 1/m; alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path (> 0)
+  alpha_1_m: 6  # [0, 50] 1/m; alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path (> 0)
   beta_max_rad: 0.8  # [0, 1.5] rad; limit of |beta| (> 0)
   curvature_feedforward: true  # true or false; add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)
   feedforward_fade_rad: 0.3  # [0.01, 0.7803981634] rad; the feedforward fades out over this last part of the e3 range of D; at most (pi/2 - e3_margin_rad)/2
