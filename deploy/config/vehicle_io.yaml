@@ -75,6 +75,7 @@ rates:
   truth_hz: 100  # [1, 1000] Hz; sim/truth publication (at most rates.step_hz)
   state_hz: 50  # [1, 1000] Hz; vehicle/state publication (at most rates.step_hz), plus one sample on each failsafe change
   camera_hz: 30  # [1, 120] Hz; camera/image publication, on its own thread
+  camera_nice: 5  # [0, 19] 1; nice increment of the camera thread, so that the control step wins the CPU on a busy machine
   stats_period_s: 30  # [0, 3600] s; loop statistics log line (0: never)
 dds:
   command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it

@@ -3,3 +3,13 @@ foreach(part sim render)
     add_subdirectory(core/${part})
   endif()
 endforeach()
+
+# The backends behind backend.hpp; `sim` needs both cores.
+if(TARGET vehicle_io_sim_core AND TARGET vehicle_io_render_core)
+  cohelm_library(vehicle_io_backends
+    SOURCES sim_backend.cpp
+    PUBLIC_LIBS vehicle_io_sim_core vehicle_io_render_core cohelm_scenario cohelm_geometry)
+  cohelm_executable(vehicle_io
+    SOURCES main.cpp vehicle_io_node.cpp
+    LIBS vehicle_io_backends cohelm_runtime cohelm_dds cohelm_config)
+endif()

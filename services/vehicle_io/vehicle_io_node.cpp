@@ -1,0 +1,638 @@
+#include "services/vehicle_io/vehicle_io_node.hpp"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "common/dds/typed.hpp"
+#include "common/scenario/scenario.hpp"
+
+namespace cohelm::vehicle_io {
+
+void describe(config::Binder& b, Config& c) {
+  sim::SimVehicleParams& v = c.sim.vehicle;
+  b.text("sim.scenario", c.scenario,
+         "scenario name (deploy/scenarios/<name>.yaml) or path to a scenario file");
+  b.num("sim.rate_factor", c.rate_factor, 0.05, 20.0, "1",
+        "simulated seconds per wall-clock second (--rate-factor overrides); the rates stay wall-clock");
+  b.num("sim.integration_rate_hz", v.integration_rate_hz, 200.0, 10000.0, "Hz",
+        "the largest internal integration step is 1/this");
+  b.num("sim.start_depth_m", c.sim.start_depth_m, 0.05, 10.0, "m",
+        "depth of the vehicle origin at start and after a trial reset");
+  b.num("sim.depth_time_constant_s", c.sim.depth_time_constant_s, 0.05, 30.0, "s",
+        "first-order response of the held depth to a commanded depth");
+  b.num("sim.battery_v", c.sim.battery_v, 0.0, 30.0, "V",
+        "battery voltage reported in vehicle/state (constant)");
+
+  b.num("sim.hydro.mass_kg", v.hydro.mass_kg, 0.1, 100.0, "kg", "rigid-body mass (Wu 2018: 11.5)");
+  b.num("sim.hydro.iz_kg_m2", v.hydro.iz_kg_m2, 0.001, 10.0, "kg m^2", "yaw inertia about the body origin");
+  b.num("sim.hydro.x_udot_kg", v.hydro.x_udot_kg, -100.0, 0.0, "kg", "surge added mass X_u'");
+  b.num("sim.hydro.y_vdot_kg", v.hydro.y_vdot_kg, -100.0, 0.0, "kg", "sway added mass Y_v'");
+  b.num("sim.hydro.n_rdot_kg_m2", v.hydro.n_rdot_kg_m2, -10.0, 0.0, "kg m^2", "yaw added inertia N_r'");
+  b.num("sim.hydro.x_u_n_s_m", v.hydro.x_u_n_s_m, -100.0, 0.0, "N s/m", "linear surge damping X_u");
+  b.num("sim.hydro.y_v_n_s_m", v.hydro.y_v_n_s_m, -100.0, 0.0, "N s/m", "linear sway damping Y_v");
+  b.num("sim.hydro.n_r_nm_s_rad", v.hydro.n_r_nm_s_rad, -10.0, 0.0, "N m s/rad", "linear yaw damping N_r");
+  b.num("sim.hydro.x_uu_n_s2_m2", v.hydro.x_uu_n_s2_m2, -200.0, 0.0, "N s^2/m^2",
+        "quadratic surge damping X_u|u|");
+  b.num("sim.hydro.y_vv_n_s2_m2", v.hydro.y_vv_n_s2_m2, -200.0, 0.0, "N s^2/m^2",
+        "quadratic sway damping Y_v|v|");
+  b.num("sim.hydro.n_rr_nm_s2_rad2", v.hydro.n_rr_nm_s2_rad2, -20.0, 0.0, "N m s^2/rad^2",
+        "quadratic yaw damping N_r|r|");
+
+  b.num("sim.thrusters.max_forward_n", c.thruster_max_forward_n, 0.1, 100.0, "N",
+        "largest forward thrust of each thruster (T200: ~36 N at 12 V, ~51 N at 16 V)");
+  b.num("sim.thrusters.max_reverse_n", c.thruster_max_reverse_n, 0.1, 100.0, "N",
+        "largest reverse thrust of each thruster (T200: ~29 N at 12 V, ~40 N at 16 V)");
+  b.num("sim.thrusters.time_constant_s", v.thrusters.time_constant_s, 0.0, 1.0, "s",
+        "first-order thrust lag");
+
+  sim::VelocityControllerParams& k = v.controller;
+  b.num("sim.controller.reference_time_s", k.reference_time_s, 0.0, 2.0, "s",
+        "reference-model time constant that shapes setpoint steps (0: unfiltered)");
+  b.num("sim.controller.actuator_time_s", k.actuator_time_s, 0.0, 1.0, "s",
+        "thruster lag the feedback expects (match sim.thrusters.time_constant_s)");
+  b.num("sim.controller.kp_u_1_s", k.kp_u_1_s, 0.0, 50.0, "1/s", "surge proportional gain (a bandwidth)");
+  b.num("sim.controller.ki_u_1_s2", k.ki_u_1_s2, 0.0, 200.0, "1/s^2", "surge integral gain");
+  b.num("sim.controller.kp_v_1_s", k.kp_v_1_s, 0.0, 50.0, "1/s", "sway proportional gain");
+  b.num("sim.controller.ki_v_1_s2", k.ki_v_1_s2, 0.0, 200.0, "1/s^2", "sway integral gain");
+  b.num("sim.controller.kp_r_1_s", k.kp_r_1_s, 0.0, 50.0, "1/s", "yaw-rate proportional gain");
+  b.num("sim.controller.ki_r_1_s2", k.ki_r_1_s2, 0.0, 200.0, "1/s^2", "yaw-rate integral gain");
+  b.num("sim.controller.integral_max_x_n", k.integral_max_x_n, 0.0, 200.0, "N",
+        "clamp of the surge integral force");
+  b.num("sim.controller.integral_max_y_n", k.integral_max_y_n, 0.0, 200.0, "N",
+        "clamp of the sway integral force");
+  b.num("sim.controller.integral_max_n_nm", k.integral_max_n_nm, 0.0, 50.0, "N m",
+        "clamp of the yaw integral moment");
+  b.flag("sim.controller.coriolis_feedforward", k.coriolis_feedforward,
+         "add the Coriolis force of the reference so that turning at speed does not slip sideways");
+
+  sim::CurrentParams& w = v.current;
+  b.num("sim.current.mean_x_m_s", w.mean_x_m_s, -1.0, 1.0, "m/s", "mean water current along world x");
+  b.num("sim.current.mean_y_m_s", w.mean_y_m_s, -1.0, 1.0, "m/s", "mean water current along world y");
+  b.num("sim.current.sigma_m_s", w.sigma_m_s, 0.0, 0.5, "m/s",
+        "stationary std dev of the Gauss-Markov variation per axis (0: constant current)");
+  b.num("sim.current.correlation_time_s", w.correlation_time_s, 0.1, 3600.0, "s",
+        "Gauss-Markov time constant");
+  b.integer("sim.current.seed", c.current_seed, 0, int64_t{1} << 53, "1", "seed of the current's generator");
+
+  sim::CommandGateParams& g = c.gate;
+  b.num("command.timeout_s", g.timeout_s, 0.02, 10.0, "s",
+        "no fresh valid command for longer than this: zero setpoints, failsafe set");
+  b.num("command.ramp_time_s", g.ramp_time_s, 0.0, 10.0, "s",
+        "after a failsafe the command is ramped in from 0 to 1 over this time");
+  b.num("command.max_abs_v_xi_m_s", g.max_abs_u_m_s, 0.01, 3.0, "m/s", "a larger |v_xi| drops the command");
+  b.num("command.max_abs_v_eta_m_s", g.max_abs_v_m_s, 0.01, 3.0, "m/s", "a larger |v_eta| drops the command");
+  b.num("command.max_abs_omega_rad_s", g.max_abs_r_rad_s, 0.01, 5.0, "rad/s",
+        "a larger |omega| drops the command");
+  b.num("command.depth_min_m", c.depth.min_m, 0.0, 10.0, "m",
+        "shallowest accepted depth target (a negative target means hold, always accepted)");
+  b.num("command.depth_max_m", c.depth.max_m, 0.0, 10.0, "m", "deepest accepted depth target");
+  b.flag("command.armed_at_start", g.armed_at_start,
+         "the thrusters may run from start (the sim has no arming switch)");
+
+  b.integer("camera.width_px", c.camera_width_px, 16, 4096, "px", "image width");
+  b.integer("camera.height_px", c.camera_height_px, 16, 4096, "px", "image height");
+  b.num("camera.hfov_deg", c.camera_hfov_deg, 10.0, 170.0, "deg", "horizontal field of view (square pixels)");
+  b.num("camera.offset_xi_m", c.camera_offset_xi_m, -1.0, 1.0, "m",
+        "optical centre ahead of the vehicle origin; the reference point of sim/truth is above it");
+  b.num("camera.offset_eta_m", c.camera_offset_eta_m, -1.0, 1.0, "m",
+        "optical centre left of the vehicle origin");
+  b.num("camera.mount_height_m", c.sim.mount_height_m, 0.0, 1.0, "m",
+        "optical centre above the depth reference: camera distance to the surface = depth - this");
+  b.integer("camera.jpeg_quality", c.sim.jpeg_quality, 1, 100, "1", "JPEG quality of camera/image");
+
+  RenderOptions& r = c.sim.render;
+  b.num("render.texture_px_per_m", r.texture_px_per_m, 100.0, 2000.0, "px/m",
+        "resolution of the pre-drawn surface (memory grows with its square)");
+  b.num("render.noise_sigma", r.noise_sigma, 0.0, 50.0, "grey levels",
+        "std dev of the additive sensor noise");
+  b.num("render.blur_sigma_px", r.blur_sigma_px, 0.0, 5.0, "px",
+        "std dev of the optics' Gaussian blur (0: off)");
+  b.num("render.brightness_variation", r.brightness_variation, 0.0, 0.5, "1",
+        "per-frame global gain in [1-v, 1+v] plus a gradient of up to v/2 across the image");
+  b.num("render.background_texture_amplitude", r.background_texture_amplitude, 0.0, 0.5, "1",
+        "static low-frequency brightness texture of the surface, fraction of its brightness");
+  b.num("render.background_texture_scale_m", r.background_texture_scale_m, 0.05, 5.0, "m",
+        "feature size of that texture");
+  b.num("render.slit_width_fraction", r.slit_width_fraction, 0.01, 1.0, "1",
+        "width of a target's slit / its radius");
+  b.num("render.slit_inner_fraction", r.slit_inner_fraction, 0.0, 0.99, "1",
+        "slits run from the rim inward to this fraction of the radius");
+  b.integer("render.texture_seed", c.texture_seed, 0, int64_t{1} << 53, "1", "seed of the surface texture");
+  b.integer("render.noise_seed", c.noise_seed, 0, int64_t{1} << 53, "1",
+            "base of the per-frame noise seeds (seed of frame n derives from it and n)");
+
+  b.num("rates.step_hz", c.rates.step_hz, 20.0, 1000.0, "Hz", "control and simulation loop");
+  b.num("rates.truth_hz", c.rates.truth_hz, 1.0, 1000.0, "Hz",
+        "sim/truth publication (at most rates.step_hz)");
+  b.num("rates.state_hz", c.rates.state_hz, 1.0, 1000.0, "Hz",
+        "vehicle/state publication (at most rates.step_hz), plus one sample on each failsafe change");
+  b.num("rates.camera_hz", c.rates.camera_hz, 1.0, 120.0, "Hz",
+        "camera/image publication, on its own thread");
+  b.integer("rates.camera_nice", c.rates.camera_nice, 0, 19, "1",
+            "nice increment of the camera thread, so that the control step wins the CPU on a busy machine");
+  b.num("rates.stats_period_s", c.rates.stats_period_s, 0.0, 3600.0, "s",
+        "loop statistics log line (0: never)");
+
+  dds::describe(b, c.qos);
+  dds::topics::describe(b, c.topics);
+}
+
+SimBackendParams sim_params(const Config& c) {
+  SimBackendParams p = c.sim;
+  for (sim::ThrusterSpec& t : p.vehicle.thrusters.layout) {
+    t.max_forward_n = c.thruster_max_forward_n;
+    t.max_reverse_n = c.thruster_max_reverse_n;
+  }
+  p.vehicle.current.seed = static_cast<std::uint64_t>(c.current_seed);
+  p.render.texture_seed = static_cast<std::uint64_t>(c.texture_seed);
+  p.noise_seed = static_cast<std::uint64_t>(c.noise_seed);
+  p.camera = geometry::CameraModel::from_fov(c.camera_width_px, c.camera_height_px,
+                                             c.camera_hfov_deg * geometry::kPi / 180.0,
+                                             {c.camera_offset_xi_m, c.camera_offset_eta_m});
+  return p;
+}
+
+namespace {
+
+using Command = cohelm_control_VelocityCommand;
+using State = cohelm_vehicle_VehicleState;
+using Truth = cohelm_sim_SimTruth;
+using Image = cohelm_camera_CameraImage;
+using PathMap = cohelm_mission_PathMap;
+using TrialEvent = cohelm_mission_TrialEvent;
+
+// Bounds of the sequences in idl/mission.idl (PathMap).
+constexpr std::size_t kMaxSegments = 64;
+constexpr std::size_t kMaxGaps = 16;
+constexpr std::size_t kMaxTags = 64;
+constexpr std::size_t kMaxTargets = 64;
+// A stalled loop catches up by at most this many periods in one step, so that a pause
+// (debugger, swap) does not become one huge integration step; the simulation then lags.
+constexpr double kMaxCatchUpPeriods = 5.0;
+
+// Copies a string into a bounded IDL string (char[N], N-1 characters + NUL); false when cut.
+template <std::size_t N>
+bool copy_text(char (&dst)[N], const std::string& src) {
+  const std::size_t n = std::min(src.size(), N - 1);
+  std::memcpy(dst, src.data(), n);
+  dst[n] = '\0';
+  return n == src.size();
+}
+
+template <class T>
+void borrow(T& seq, auto& vec) {
+  seq._buffer = vec.data();
+  seq._length = seq._maximum = static_cast<uint32_t>(vec.size());
+  seq._release = false;
+}
+
+dds::Profile profile_of(std::string_view default_topic) { return dds::topics::find(default_topic)->profile; }
+
+// Identifies the intrinsics a frame was taken with (FNV-1a over their bytes), so that a
+// receiver can cache what it derives from them.
+uint32_t intrinsics_id(const geometry::CameraModel& m) {
+  uint32_t h = 2166136261u;
+  auto mix = [&](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 16777619u;
+  };
+  const double d[] = {m.fx_px, m.fy_px, m.cx_px, m.cy_px, m.offset_body_m.x, m.offset_body_m.y};
+  mix(&m.width_px, sizeof m.width_px);
+  mix(&m.height_px, sizeof m.height_px);
+  mix(d, sizeof d);
+  return h == 0 ? 1 : h;
+}
+
+/// Publishes at `rate_hz` out of a loop stepping at `step_hz` (rate <= step): a phase
+/// accumulator, so that e.g. 30 of 100 steps publish, evenly spread.
+class Decimator {
+ public:
+  Decimator(double rate_hz, double step_hz) : inc_(rate_hz / step_hz) {}
+  bool due() {
+    acc_ += inc_;
+    if (acc_ < 1.0 - 1e-9) return false;
+    acc_ -= 1.0;
+    return true;
+  }
+
+ private:
+  double inc_;
+  double acc_{1.0};  // the first step publishes
+};
+
+class Node {
+ public:
+  Node(runtime::Context& ctx, const Config& cfg, const scenario::Scenario& sc, Backend& be,
+       double rate_factor)
+      : ctx_(ctx),
+        cfg_(cfg),
+        sc_(sc),
+        be_(be),
+        rate_factor_(rate_factor),
+        gate_(cfg.gate),
+        cmd_(ctx.participant(), cfg.topics.control_command, profile_of(dds::topics::kControlCommand),
+             cfg.qos),
+        events_(ctx.participant(), cfg.topics.trial_event, profile_of(dds::topics::kTrialEvent), cfg.qos),
+        state_w_(ctx.participant(), cfg.topics.vehicle_state, profile_of(dds::topics::kVehicleState),
+                 cfg.qos),
+        mission_w_(ctx.participant(), cfg.topics.mission_path, profile_of(dds::topics::kMissionPath),
+                   cfg.qos) {
+    if (be_.has_truth())
+      truth_w_ = std::make_unique<dds::Writer<Truth>>(ctx.participant(), cfg.topics.sim_truth,
+                                                      profile_of(dds::topics::kSimTruth), cfg.qos);
+    if (be_.camera() != nullptr)
+      image_w_ = std::make_unique<dds::Writer<Image>>(ctx.participant(), cfg.topics.camera_image,
+                                                      profile_of(dds::topics::kCameraImage), cfg.qos);
+  }
+
+  ~Node() {
+    stop_camera_.store(true);
+    if (camera_thread_.joinable()) camera_thread_.join();
+  }
+
+  int run() {
+    publish_mission();
+    if (image_w_) camera_thread_ = std::thread([this] { camera_loop(); });
+    ctx_.log().info(
+        "backend {}, scenario {}, rate factor {}, step {} Hz, truth {} Hz, state {} Hz, camera {} Hz",
+        be_.name(), sc_.name, rate_factor_, cfg_.rates.step_hz, be_.has_truth() ? cfg_.rates.truth_hz : 0.0,
+        cfg_.rates.state_hz, image_w_ ? cfg_.rates.camera_hz : 0.0);
+    ctx_.ready();
+
+    runtime::RateLoop loop(cfg_.rates.step_hz);
+    Decimator truth_due(cfg_.rates.truth_hz, cfg_.rates.step_hz);
+    Decimator state_due(cfg_.rates.state_hz, cfg_.rates.step_hz);
+    const double max_dt_s = kMaxCatchUpPeriods * loop.period_s();
+    double last_s = runtime::mono_s();
+    double stats_at_s = last_s + cfg_.rates.stats_period_s;
+    double sim_at_stats_s = be_.state().time_s;
+    double wall_at_stats_s = last_s;
+    while (loop.next(ctx_)) {
+      const double now_s = runtime::mono_s();
+      const double dt_s = std::clamp(now_s - last_s, 0.0, max_dt_s);
+      last_s = now_s;
+
+      take_trial_events();
+      take_commands(now_s);
+      update_writer_alive();
+      const sim::GateOutput g = gate_.update(now_s);
+      const bool changed = note_failsafe(g);
+      be_.apply({g.setpoint.u_m_s, g.setpoint.v_m_s, g.setpoint.r_rad_s, g.failsafe ? -1.0 : depth_target_m_},
+                gate_.armed());
+      be_.advance(dt_s * rate_factor_, dds::now_ns());
+
+      if (truth_w_ && truth_due.due()) publish_truth();
+      if (state_due.due() || changed) publish_state(g);
+
+      if (cfg_.rates.stats_period_s > 0.0 && now_s >= stats_at_s) {
+        const double sim_s = be_.state().time_s;
+        log_stats(loop.stats(), (sim_s - sim_at_stats_s) / (now_s - wall_at_stats_s));
+        loop.stats().reset_window();
+        stats_at_s = now_s + cfg_.rates.stats_period_s;
+        sim_at_stats_s = sim_s;
+        wall_at_stats_s = now_s;
+      }
+    }
+    stop_camera_.store(true);
+    if (camera_thread_.joinable()) camera_thread_.join();
+    ctx_.log().info("commands applied {}, dropped {}; frames {}, camera errors {}", applied(), dropped(),
+                    frames_.load(), camera_errors_.load());
+    return 0;
+  }
+
+ private:
+  uint32_t applied() const { return applied_base_ + gate_.commands_applied(); }
+  uint32_t dropped() const { return dropped_base_ + gate_.commands_dropped() + depth_dropped_; }
+
+  void publish_mission() {
+    if (sc_.segments.size() > kMaxSegments || sc_.gaps.size() > kMaxGaps || sc_.tags.size() > kMaxTags ||
+        sc_.targets.size() > kMaxTargets) {
+      throw config::ConfigError("sim.scenario: " + sc_.name +
+                                " has more segments, gaps, tags or targets than " +
+                                "mission/path carries (64, 16, 64, 64)");
+    }
+    PathMap m{};
+    m.stamp_ns = dds::now_ns();
+    if (!copy_text(m.name, sc_.name))
+      ctx_.log().warn("scenario name '{}' cut to {} characters", sc_.name, sizeof m.name - 1);
+    if (!copy_text(m.tag_family, sc_.tag_family))
+      throw config::ConfigError("sim.scenario: tag family name too long");
+    m.pool_x_m = sc_.pool_x_m;
+    m.pool_y_m = sc_.pool_y_m;
+    m.start_x_m = sc_.path_start.x;
+    m.start_y_m = sc_.path_start.y;
+    m.start_theta_rad = sc_.path_start.theta;
+    m.tape_width_m = sc_.tape_width_m;
+    m.goal_s_m = sc_.goal_s_m;
+    std::vector<cohelm_mission_Segment> segs;
+    for (const geometry::SegmentSpec& s : sc_.segments) segs.push_back({s.length_m, s.curvature_1_m});
+    std::vector<cohelm_mission_Gap> gaps;
+    for (const scenario::Gap& gp : sc_.gaps) {
+      cohelm_mission_Gap x{};
+      if (!copy_text(x.label, gp.label))
+        ctx_.log().warn("gap label '{}' cut to {} characters", gp.label, sizeof x.label - 1);
+      x.s_start_m = gp.s_start_m;
+      x.s_end_m = gp.s_end_m;
+      gaps.push_back(x);
+    }
+    std::vector<cohelm_mission_Tag> tags;
+    for (const scenario::Tag& t : sc_.tags)
+      tags.push_back({t.id, t.s_m, t.center.x, t.center.y, t.yaw_rad, t.size_m, t.curvature_after_1_m});
+    std::vector<cohelm_mission_Target> targets;
+    for (const scenario::Target& t : sc_.targets)
+      targets.push_back({t.id, t.center.x, t.center.y, t.radius_m, t.slits});
+    borrow(m.segments, segs);
+    borrow(m.gaps, gaps);
+    borrow(m.tags, tags);
+    borrow(m.targets, targets);
+    if (!mission_w_.write(m))
+      throw std::runtime_error("mission/path: " + dds::describe_rc("dds_write", mission_w_.last_rc()));
+    ctx_.log().info("mission/path latched: {} ({} segments, {} gaps, {} tags, {} targets)", sc_.name,
+                    segs.size(), gaps.size(), tags.size(), targets.size());
+  }
+
+  void take_trial_events() {
+    events_.take_each([&](const TrialEvent& e, const dds_sample_info_t&) {
+      if (e.kind != cohelm_mission_EVENT_TRIAL_START) return;
+      // The topic is latched: the same start may reach us again after a rediscovery.
+      if (have_start_ && e.stamp_ns == last_start_stamp_ns_ && e.trial_index == last_start_index_) return;
+      have_start_ = true;
+      last_start_stamp_ns_ = e.stamp_ns;
+      last_start_index_ = e.trial_index;
+      const bool moved = be_.reset(sc_.vehicle_start);
+      reset_gate();
+      if (moved) {
+        ctx_.log().info(
+            "trial {} start: vehicle reset to ({:.3f}, {:.3f}, {:.3f} rad), at rest until fresh commands",
+            e.trial_index, sc_.vehicle_start.x, sc_.vehicle_start.y, sc_.vehicle_start.theta);
+      } else {
+        ctx_.log().warn("trial {} start: backend {} cannot move the vehicle; at rest until fresh commands",
+                        e.trial_index, be_.name());
+      }
+    });
+  }
+
+  void reset_gate() {
+    applied_base_ += gate_.commands_applied();
+    dropped_base_ += gate_.commands_dropped();
+    const bool armed = gate_.armed();
+    gate_ = sim::CommandGate(cfg_.gate);
+    gate_.set_armed(armed);
+    gate_.set_writer_alive(writer_alive_);
+    depth_target_m_ = -1.0;
+  }
+
+  bool depth_valid(double d) const { return d < 0.0 || (d >= cfg_.depth.min_m && d <= cfg_.depth.max_m); }
+
+  void take_commands(double now_s) {
+    cmd_.take_each([&](const Command& c, const dds_sample_info_t&) {
+      const char* why = nullptr;
+      const bool depth_bad = !std::isfinite(c.depth_m) || !depth_valid(c.depth_m);
+      if (depth_bad) {
+        why = std::isfinite(c.depth_m) ? "depth out of range" : "non-finite depth";
+      } else {
+        switch (gate_.submit({c.v_xi_m_s, c.v_eta_m_s, c.omega_rad_s}, now_s)) {
+          case sim::CommandVerdict::kAccepted:
+            break;
+          case sim::CommandVerdict::kNonFinite:
+            why = "non-finite velocity";
+            break;
+          case sim::CommandVerdict::kOutOfRange:
+            why = "velocity out of range";
+            break;
+          case sim::CommandVerdict::kStale:
+            why = "out of order";
+            break;
+        }
+      }
+      if (why == nullptr) {
+        depth_target_m_ = c.depth_m;
+        if (burst_ > 0) ctx_.log().info("control/command valid again after {} dropped", burst_);
+        burst_ = 0;
+        return;
+      }
+      if (depth_bad) ++depth_dropped_;
+      if (burst_++ == 0) {
+        ctx_.log().warn(
+            "control/command dropped ({}): v_xi {} v_eta {} omega {} depth {}; more are counted silently",
+            why, c.v_xi_m_s, c.v_eta_m_s, c.omega_rad_s, c.depth_m);
+      }
+    });
+  }
+
+  void update_writer_alive() {
+    const dds::ReaderEvents ev = cmd_.poll_events();
+    const bool alive_now = ev.alive_count > 0 && ev.matched_current > 0;
+    if (alive_now) seen_writer_ = true;
+    // Before any writer was ever seen the reason is "no command", not "writer lost".
+    const bool alive = alive_now || !seen_writer_;
+    if (alive != writer_alive_) {
+      if (alive)
+        ctx_.log().info("command writer alive ({} alive, {} matched)", ev.alive_count, ev.matched_current);
+      else
+        ctx_.log().warn("command writer lost ({} alive, {} not alive, {} matched)", ev.alive_count,
+                        ev.not_alive_count, ev.matched_current);
+    }
+    writer_alive_ = alive;
+    gate_.set_writer_alive(alive);
+  }
+
+  // Logs failsafe transitions; true when the flag or the reason changed.
+  bool note_failsafe(const sim::GateOutput& g) {
+    if (have_gate_out_ && g.failsafe == last_failsafe_ && g.reason == last_reason_) return false;
+    if (g.failsafe)
+      ctx_.log().warn("failsafe: {} (setpoints zero, depth held)", sim::to_string(g.reason));
+    else
+      ctx_.log().info("failsafe cleared: commands fresh, ramping in over {} s", cfg_.gate.ramp_time_s);
+    have_gate_out_ = true;
+    last_failsafe_ = g.failsafe;
+    last_reason_ = g.reason;
+    return true;
+  }
+
+  void publish_state(const sim::GateOutput& g) {
+    const Measurement m = be_.state();
+    State s{};
+    s.stamp_ns = m.stamp_ns;
+    s.depth_m = m.depth_m;
+    s.camera_distance_m = m.camera_distance_m;
+    s.roll_rad = m.roll_rad;
+    s.pitch_rad = m.pitch_rad;
+    s.yaw_rad = m.yaw_rad;
+    s.yaw_rate_rad_s = m.yaw_rate_rad_s;
+    s.v_xi_m_s = m.v_xi_m_s;
+    s.v_eta_m_s = m.v_eta_m_s;
+    s.armed = m.armed;
+    s.failsafe = g.failsafe;
+    s.failsafe_reason = static_cast<cohelm_vehicle_FailsafeReason>(g.reason);
+    s.battery_v = m.battery_v;
+    s.commands_applied = applied();
+    s.commands_dropped = dropped();
+    state_w_.write(s);
+  }
+
+  void publish_truth() {
+    GroundTruth t;
+    if (!be_.truth(t)) return;
+    Truth s{};
+    s.stamp_ns = be_.state().stamp_ns;
+    s.sim_time_s = t.time_s;
+    s.x_m = t.pose.x;
+    s.y_m = t.pose.y;
+    s.theta_rad = t.pose.theta;
+    s.u_m_s = t.u_m_s;
+    s.v_m_s = t.v_m_s;
+    s.r_rad_s = t.r_rad_s;
+    s.s_m = t.s_m;
+    s.e1_m = t.e1_m;
+    s.e2_m = t.e2_m;
+    s.e3_rad = t.e3_rad;
+    s.rho_1_m = t.rho_1_m;
+    s.in_gap = t.in_gap;
+    s.goal_reached = t.goal_reached;
+    s.thrust_n_0 = t.thrust_n[0];
+    s.thrust_n_1 = t.thrust_n[1];
+    s.thrust_n_2 = t.thrust_n[2];
+    s.thrust_n_3 = t.thrust_n[3];
+    truth_w_->write(s);
+  }
+
+  void camera_loop() {
+    // Rendering is the heavy part of this process; on a busy machine the scheduler should
+    // delay a frame rather than the control step, so this thread yields to it.
+    if (cfg_.rates.camera_nice > 0 &&
+        setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), cfg_.rates.camera_nice) != 0)
+      ctx_.log().warn("camera thread: could not lower its priority: {}", std::strerror(errno));
+    CameraSource& cam = *be_.camera();
+    runtime::RateLoop loop(cfg_.rates.camera_hz);
+    CameraFrame f;
+    bool failing = false;
+    while (loop.next(ctx_) && !stop_camera_.load()) {
+      if (!cam.grab(f)) {
+        // No frame yet is not a failure; a rising error count is, logged once per run of them.
+        const uint64_t e = cam.errors();
+        if (e != camera_errors_.load()) {
+          if (!failing) ctx_.log().warn("camera: frame failed ({} so far)", e);
+          failing = true;
+          camera_errors_.store(e);
+        }
+        continue;
+      }
+      if (failing) ctx_.log().info("camera: frames again after {} errors", camera_errors_.load());
+      failing = false;
+      Image im{};
+      im.stamp_ns = f.stamp_ns;
+      im.seq = f.seq;
+      im.intrinsics_id = intrinsics_id(f.model);
+      im.encoding = static_cast<cohelm_camera_Encoding>(f.encoding);
+      im.width = static_cast<uint16_t>(f.model.width_px);
+      im.height = static_cast<uint16_t>(f.model.height_px);
+      im.fx_px = f.model.fx_px;
+      im.fy_px = f.model.fy_px;
+      im.cx_px = f.model.cx_px;
+      im.cy_px = f.model.cy_px;
+      im.offset_xi_m = f.model.offset_body_m.x;
+      im.offset_eta_m = f.model.offset_body_m.y;
+      borrow(im.data, f.bytes);
+      if (image_w_->write(im)) frames_.fetch_add(1);
+      camera_work_max_ms_.store(std::max(camera_work_max_ms_.load(), loop.stats().work_max_ms));
+      loop.stats().reset_window();
+    }
+  }
+
+  void log_stats(const runtime::CycleStats& st, double realtime) {
+    ctx_.log().info(
+        "loop {} cycles, {} overruns, work max {:.2f} ms mean {:.3f} ms, late max {:.2f} ms; sim/wall "
+        "{:.3f}; "
+        "frames {} (camera work max {:.1f} ms, errors {}); commands applied {}, dropped {}",
+        st.cycles, st.overruns, st.work_max_ms, st.work_mean_ms, st.late_max_ms, realtime, frames_.load(),
+        camera_work_max_ms_.exchange(0.0), camera_errors_.load(), applied(), dropped());
+  }
+
+  runtime::Context& ctx_;
+  const Config& cfg_;
+  const scenario::Scenario& sc_;
+  Backend& be_;
+  double rate_factor_;
+  sim::CommandGate gate_;
+  dds::Reader<Command> cmd_;
+  dds::Reader<TrialEvent> events_;
+  dds::Writer<State> state_w_;
+  dds::Writer<PathMap> mission_w_;
+  std::unique_ptr<dds::Writer<Truth>> truth_w_;
+  std::unique_ptr<dds::Writer<Image>> image_w_;  // written by the camera thread only
+
+  double depth_target_m_{-1.0};
+  uint32_t applied_base_{0};
+  uint32_t dropped_base_{0};
+  uint32_t depth_dropped_{0};
+  uint64_t burst_{0};
+  bool seen_writer_{false};
+  bool writer_alive_{true};
+  bool have_gate_out_{false};
+  bool last_failsafe_{true};
+  sim::FailsafeReason last_reason_{sim::FailsafeReason::kNoCommand};
+  bool have_start_{false};
+  int64_t last_start_stamp_ns_{0};
+  uint32_t last_start_index_{0};
+
+  std::thread camera_thread_;
+  std::atomic<bool> stop_camera_{false};
+  std::atomic<uint64_t> frames_{0};
+  std::atomic<uint64_t> camera_errors_{0};
+  std::atomic<double> camera_work_max_ms_{0.0};
+};
+
+void check_consistent(const Config& c, double rate_factor) {
+  auto fail = [](const std::string& m) { throw config::ConfigError(m); };
+  if (!(rate_factor >= 0.05 && rate_factor <= 20.0))
+    fail("--rate-factor " + std::to_string(rate_factor) + ": out of range [0.05, 20]");
+  if (c.rates.truth_hz > c.rates.step_hz) fail("rates.truth_hz: must not exceed rates.step_hz");
+  if (c.rates.state_hz > c.rates.step_hz) fail("rates.state_hz: must not exceed rates.step_hz");
+  if (c.depth.min_m > c.depth.max_m) fail("command.depth_min_m: must not exceed command.depth_max_m");
+  const double shallowest = c.sim.mount_height_m + 0.05;
+  if (c.depth.min_m < shallowest)
+    fail("command.depth_min_m: must be >= camera.mount_height_m + 0.05 (" + std::to_string(shallowest) +
+         " m) so the camera stays under water");
+  if (c.sim.start_depth_m < shallowest)
+    fail("sim.start_depth_m: must be >= camera.mount_height_m + 0.05 (" + std::to_string(shallowest) + " m)");
+}
+
+}  // namespace
+
+int run(runtime::Context& ctx, const Config& cfg, const Options& opt) {
+  if (opt.backend == "mavlink") {
+    throw config::ConfigError(
+        "--backend mavlink: not built yet (the ArduSub backend comes with a later issue); use --backend sim");
+  }
+  if (opt.backend != "sim")
+    throw config::ConfigError("--backend " + opt.backend + ": unknown (sim, mavlink)");
+  const double rate_factor = opt.rate_factor.value_or(cfg.rate_factor);
+  check_consistent(cfg, rate_factor);
+
+  scenario::Scenario sc;
+  try {
+    sc = scenario::load_scenario(scenario::find_scenario(cfg.scenario));
+  } catch (const scenario::ScenarioError& e) {
+    throw config::ConfigError(std::string("sim.scenario: ") + e.what());
+  }
+  std::unique_ptr<Backend> be;
+  try {
+    be = std::make_unique<SimBackend>(sc, sim_params(cfg));
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(std::string("sim backend rejected its parameters: ") + e.what());
+  }
+  Node node(ctx, cfg, sc, *be, rate_factor);
+  return node.run();
+}
+
+}  // namespace cohelm::vehicle_io
