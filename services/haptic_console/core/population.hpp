@@ -62,7 +62,7 @@ struct PopulationSpec {
   /// Largest hand force on the grip, N.
   UniformDist hand_force_max_n{10.0, 20.0};
   /// Cruise speed, m/s.
-  NormalDist cruise_speed_m_s{0.2, 0.04, 0.1, 0.3};
+  NormalDist cruise_speed_m_s{0.27, 0.04, 0.15, 0.36};
   /// Glance base duration, s.
   NormalDist glance_base_s{0.8, 0.2, 0.4, 1.5};
   /// Attention left for steering during a glance, 1.

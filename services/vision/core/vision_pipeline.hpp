@@ -62,7 +62,7 @@ struct VisionConfig {
   DecodeLimits limits;
   TapeParams tape;
   TagParams tags;
-  int tag_every_n_frames{1};    ///< run the tag detector on every Nth frame, default 1, range 1..30
+  int tag_every_n_frames{3};    ///< run the tag detector on every Nth frame (10 Hz at 30 fps is plenty to pass a tag), default 3, range 1..30
   double min_confidence{0.4};   ///< below -> LOW_CONFIDENCE, default 0.4, range 0..1
   double prior_timeout_s{0.5};  ///< direction prior usable this long, default 0.5, range 0..10, s
   double tag_pending_timeout_s{

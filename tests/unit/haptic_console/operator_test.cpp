@@ -89,7 +89,7 @@ TEST(SimOperatorMC, KeepsTheUPathAndStopsAtItsEnd) {
 }
 
 // Sixteen participants drawn from the default population all drive the U in MC: measured
-// max |e2| 2.8-6.9 cm.
+// max |e2| 3.1-9.6 cm (2.8-6.9 cm when the population cruised at 0.2 m/s instead of 0.27).
 TEST(SimOperatorMC, DrawnParticipantsKeepTheUPath) {
   const auto pop = hc::draw_population(hc::PopulationSpec{}, 42, 16);
   for (std::size_t i = 0; i < pop.size(); ++i) {
@@ -98,7 +98,7 @@ TEST(SimOperatorMC, DrawnParticipantsKeepTheUPath) {
     rc.duration_s = 60.0;
     const RunStats st = run(pop[i], {u_path(), {}, {}}, {0.0, 0.0, 0.0}, rc);
     RecordProperty("max_e2_m_p" + std::to_string(i), std::to_string(st.max_abs_e2_m));
-    EXPECT_LT(st.max_abs_e2_m, 0.08);
+    EXPECT_LT(st.max_abs_e2_m, 0.11);
     EXPECT_GT(st.final_s_m, 5.0);
   }
 }

@@ -70,8 +70,8 @@ TEST(Population, FollowsTheStatedDistributions) {
     skill.push_back(hc::participant_skill(spec, 7, i));
     ASSERT_GE(p.reaction_delay_s, 0.15);
     ASSERT_LE(p.reaction_delay_s, 0.5);
-    ASSERT_GE(p.cruise_speed_m_s, 0.1);
-    ASSERT_LE(p.cruise_speed_m_s, 0.3);
+    ASSERT_GE(p.cruise_speed_m_s, 0.15);
+    ASSERT_LE(p.cruise_speed_m_s, 0.36);
     ASSERT_GE(p.arm.force_max_n, 10.0);
     ASSERT_LE(p.arm.force_max_n, 20.0);
     ASSERT_LE(p.arm.compliant_stiffness_n_rad, 0.1 * p.arm.stiffness_n_rad + 1e-12);
@@ -84,7 +84,7 @@ TEST(Population, FollowsTheStatedDistributions) {
     ASSERT_GE(p.crossover_rad_s, 1.0 - 1e-12);
   }
   EXPECT_NEAR(median(delay), 0.25, 0.006);
-  EXPECT_NEAR(mean(cruise), 0.2, 0.003);
+  EXPECT_NEAR(mean(cruise), 0.27, 0.003);
   EXPECT_NEAR(median(stiff), 30.0, 1.0);
   EXPECT_NEAR(mean(pc), 0.95, 0.003);
   EXPECT_NEAR(mean(skill), 0.5, 0.015);

@@ -68,7 +68,11 @@ Drive drive(const TaggedScene& t, VisionConfig cfg, double s0, double s1, double
 
 TEST(PipelineTags, CurvatureSwitchesWhereTheReferencePointPassesEachTag) {
   const TaggedScene t = s_curve();
-  const Drive d = drive(t, VisionConfig{}, 0.4, 4.5);
+  // Tags on every frame: the frames here are 2 cm of travel apart (0.6 m/s at 30 fps), so
+  // detecting only every 3rd (the default) would make the switch up to 4 cm late by itself.
+  VisionConfig every_frame;
+  every_frame.tag_every_n_frames = 1;
+  const Drive d = drive(t, every_frame, 0.4, 4.5);
   std::vector<double> switch_s;
   int last = -1;
   int arc_frames = 0;
