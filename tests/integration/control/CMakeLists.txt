@@ -8,3 +8,7 @@ target_link_libraries(control_it_bus PUBLIC cohelm_test_harness cohelm_dds)
 cohelm_test(it_control_deadman SOURCES deadman_test.cpp LIBS control_it_bus DOMAIN 20 TIMEOUT 180)
 cohelm_test(it_control_assist SOURCES assist_test.cpp LIBS control_it_bus control_core DOMAIN 21 TIMEOUT 180)
 cohelm_test(it_control_inputs SOURCES inputs_test.cpp LIBS control_it_bus DOMAIN 22 TIMEOUT 180)
+# The tests start these binaries: building a test builds them.
+add_dependencies(it_control_deadman control cohelm-topic)
+add_dependencies(it_control_assist control)
+add_dependencies(it_control_inputs control)
