@@ -1,2 +1,21 @@
-# haptic_console: the pure core now; the DDS node (sim and SDL devices, display) comes later.
+# haptic_console: the pure core (core/), the devices, the display and the DDS node.
 add_subdirectory(core)
+
+# Devices behind the 1 kHz loop: the simulated stick + operator, and SDL2 joysticks.
+cohelm_library(haptic_console_devices
+  SOURCES devices/sim_device.cpp devices/sdl_device.cpp
+  PUBLIC_LIBS haptic_console_core Threads::Threads
+  PRIVATE_LIBS SDL2::SDL2)
+
+# The operator display (OpenCV HighGUI window on its own thread).
+cohelm_library(haptic_console_display
+  SOURCES display.cpp
+  PUBLIC_LIBS cohelm_geometry opencv_core Threads::Threads
+  PRIVATE_LIBS opencv_imgproc opencv_imgcodecs opencv_highgui fmt::fmt)
+
+# The node: threads, DDS I/O, config.
+cohelm_library(haptic_console_node
+  SOURCES console_node.cpp
+  PUBLIC_LIBS haptic_console_devices haptic_console_display cohelm_runtime cohelm_dds cohelm_config)
+
+cohelm_executable(haptic_console SOURCES main.cpp LIBS haptic_console_node)

@@ -5,3 +5,6 @@ cohelm_test(unit_haptic_console
     operator_test.cpp
     population_test.cpp
   LIBS haptic_console_core)
+
+# The node's devices and loop (SDL through its virtual joystick, headless) and the display.
+cohelm_test(unit_haptic_console_sdl SOURCES sdl_device_test.cpp LIBS haptic_console_node SDL2::SDL2)
