@@ -261,7 +261,8 @@ class Node {
 
   int run() {
     publish_mission();
-    if (image_w_) camera_thread_ = std::thread([this] { camera_loop(); });
+    // The backend is only touched on this thread; the camera thread gets its CameraSource.
+    if (image_w_) camera_thread_ = std::thread([this, cam = be_.camera()] { camera_loop(*cam); });
     ctx_.log().info(
         "backend {}, scenario {}, rate factor {}, step {} Hz, truth {} Hz, state {} Hz, camera {} Hz",
         be_.name(), sc_.name, rate_factor_, cfg_.rates.step_hz, be_.has_truth() ? cfg_.rates.truth_hz : 0.0,
@@ -506,13 +507,12 @@ class Node {
     truth_w_->write(s);
   }
 
-  void camera_loop() {
+  void camera_loop(CameraSource& cam) {
     // Rendering is the heavy part of this process; on a busy machine the scheduler should
     // delay a frame rather than the control step, so this thread yields to it.
     if (cfg_.rates.camera_nice > 0 &&
         setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), cfg_.rates.camera_nice) != 0)
       ctx_.log().warn("camera thread: could not lower its priority: {}", std::strerror(errno));
-    CameraSource& cam = *be_.camera();
     runtime::RateLoop loop(cfg_.rates.camera_hz);
     CameraFrame f;
     bool failing = false;
