@@ -1,5 +1,5 @@
-# vision: camera frames -> path observation. Only the pure core exists so far; the DDS
-# node (vision executable) links vision_core.
+# vision: camera frames -> path observation. The pure core (vision_core, no DDS) and the
+# node around it (vision executable, vision_node.hpp).
 cohelm_library(vision_core
   SOURCES
     core/frame_decoder.cpp
@@ -8,3 +8,4 @@ cohelm_library(vision_core
     core/vision_pipeline.cpp
   PUBLIC_LIBS cohelm_geometry opencv_core opencv_imgproc
   PRIVATE_LIBS opencv_imgcodecs PkgConfig::APRILTAG)
+cohelm_executable(vision SOURCES main.cpp vision_node.cpp LIBS vision_core cohelm_runtime cohelm_dds cohelm_config)
