@@ -122,10 +122,14 @@ int run_common(int argc, char** argv, const std::string& name, const ExtraOption
 
   // Block the stop signals in every thread (DDS starts its own) and take them on one thread
   // with sigwait, so that shutdown can call into DDS safely.
+  // SIGUSR2 is the private wake-up used when the body returns on its own; it must be
+  // blocked before the signal thread exists, or a body that returns at once (a rejected
+  // key) could kill the process with it.
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGUSR2);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 
   std::unique_ptr<Context> ctx;
@@ -139,20 +143,12 @@ int run_common(int argc, char** argv, const std::string& name, const ExtraOption
   std::atomic<bool> done{false};
   std::thread sig([&] {
     int s = 0;
-    // SIGUSR2 is the private wake-up used when the body returns on its own.
-    sigset_t w = set;
-    sigaddset(&w, SIGUSR2);
-    pthread_sigmask(SIG_BLOCK, &w, nullptr);
-    sigwait(&w, &s);
+    sigwait(&set, &s);
     if (!done.load()) {
       log->info("{} received, stopping", s == SIGINT ? "SIGINT" : (s == SIGTERM ? "SIGTERM" : "stop"));
       ctx->request_stop();
     }
   });
-  sigset_t usr2;
-  sigemptyset(&usr2);
-  sigaddset(&usr2, SIGUSR2);
-  pthread_sigmask(SIG_BLOCK, &usr2, nullptr);
 
   int rc = 0;
   try {

@@ -488,18 +488,7 @@ class ControlNode {
 }  // namespace
 
 int run(runtime::Context& ctx, const Config& cfg) {
-  ControlParams params;
-  try {
-    params = core_params(cfg);
-  } catch (const config::ConfigError&) {
-    // Workaround: runtime::detail::run_common wakes its signal thread with SIGUSR2 when
-    // the body returns, and a body that returns within a few ms of the start can do so
-    // before that thread has blocked SIGUSR2: the process then dies by the signal (exit
-    // 140) instead of exiting 2 (measured: 22 of 30 starts). Until the runtime blocks
-    // SIGUSR2 before it starts the thread, give the thread time to get there.
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    throw;
-  }
+  const ControlParams params = core_params(cfg);
   ControlNode node(ctx, cfg, params);
   ctx.ready();
   return node.spin();
