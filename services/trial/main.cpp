@@ -7,12 +7,13 @@ int main(int argc, char** argv) {
       argc, argv, "trial", &trial::describe,
       [&](runtime::Context& ctx, const trial::Config& cfg) {
         if (o.command == "live") return trial::run_live(ctx, cfg, o);
-        return trial::run_experiment(ctx, cfg, o);
+        if (o.command == "experiment") return trial::run_experiment(ctx, cfg, o);
+        ctx.log().error("say what to run: trial experiment | trial live (see --help)");
+        return 2;
       },
       [&](CLI::App& app) {
         app.add_option("command", o.command, "experiment (lockstep batch study) or live (trials over DDS)")
-            ->check(CLI::IsMember({"experiment", "live"}))
-            ->required();
+            ->check(CLI::IsMember({"experiment", "live"}));
         app.add_option("--out", o.out, "run folder (default runs/<UTC stamp>)");
         app.add_option("--modes", o.modes, "live: trials to run in order, e.g. MC,CC")->delimiter(',')
             ->check(CLI::IsMember({"MC", "CC"}));

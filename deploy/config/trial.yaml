@@ -1,0 +1,40 @@
+# trial configuration
+# Every key with its default; each comment gives range, unit and meaning.
+experiment:
+  participants: 16  # [1, 1000] 1; simulated participants (each does MC and CC)
+  seed: 1  # [0, 9223372036854775807] 1; master seed of the population and of every trial
+  scenario: "u_path"  # any text; scenario name (deploy/scenarios/<name>.yaml) or file
+  threads: 2  # [1, 64] 1; trials computed in parallel
+  vision_in_loop: true  # true or false; render every frame and run vision on it (false: control sees the true errors)
+  time_limit_s: 120  # [1, 3600] s; a trial not at the goal by then ends
+  control_rate_hz: 50  # [10, 500] Hz; control cycle rate
+  series_rate_hz: 20  # [1, 100] Hz; time-series rows per second
+camera:
+  width_px: 640  # [64, 4096] px; image width
+  height_px: 480  # [48, 4096] px; image height
+  hfov_rad: 1.3962634  # [0.2, 2.8] rad; horizontal field of view
+  distance_m: 0.7  # [0.1, 5] m; camera to surface
+  rate_hz: 30  # [1, 120] Hz; frame rate
+  jpeg: false  # true or false; encode and decode every frame as JPEG, as the live system does
+  jpeg_quality: 85  # [10, 100] 1; JPEG quality
+metrics:
+  min_episode_s: 0.3  # [0, 10] s; shortest path-lost episode counted (vision invalid outside a gap)
+live:
+  time_limit_s: 120  # [1, 3600] s; a live trial not at the goal by then is aborted
+  settle_s: 1  # [0, 10] s; wait after TRIAL_START before measuring (vehicle reset)
+  start_timeout_s: 30  # [1, 600] s; how long to wait for sim/truth and mission/path before giving up
+dds:
+  command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it
+  command_lease_s: 0.5  # [0.05, 30] s; liveliness lease of the command profile: a killed writer is declared not alive after it
+  reliable_max_blocking_s: 0.05  # [0.001, 1] s; longest a reliable write may block on a full history
+topics:
+  camera_image: "camera/image"  # any text; DDS topic name
+  vehicle_state: "vehicle/state"  # any text; DDS topic name
+  vision_path: "vision/path"  # any text; DDS topic name
+  operator_input: "operator/input"  # any text; DDS topic name
+  control_command: "control/command"  # any text; DDS topic name
+  control_guidance: "control/guidance"  # any text; DDS topic name
+  control_status: "control/status"  # any text; DDS topic name
+  sim_truth: "sim/truth"  # any text; DDS topic name
+  mission_path: "mission/path"  # any text; DDS topic name
+  trial_event: "trial/event"  # any text; DDS topic name
