@@ -8,3 +8,9 @@ target_link_libraries(haptic_console_it_bus PUBLIC cohelm_test_harness cohelm_dd
 cohelm_test(it_haptic_console_guidance SOURCES guidance_test.cpp LIBS haptic_console_it_bus DOMAIN 40 TIMEOUT 180)
 # The tests start these binaries: building a test builds them.
 add_dependencies(it_haptic_console_guidance haptic_console cohelm-topic)
+cohelm_test(it_haptic_console_operator SOURCES operator_test.cpp LIBS haptic_console_it_bus haptic_console_node
+  DOMAIN 41 TIMEOUT 180)
+add_dependencies(it_haptic_console_operator haptic_console)
+cohelm_test(it_haptic_console_display SOURCES display_test.cpp
+  LIBS haptic_console_it_bus haptic_console_display opencv_imgproc opencv_imgcodecs DOMAIN 42 TIMEOUT 180)
+add_dependencies(it_haptic_console_display haptic_console)
