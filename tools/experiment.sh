@@ -25,7 +25,7 @@ if [ -z "$out" ]; then
   ln -sfn "experiment-$stamp" "$ROOT/runs/latest"
 fi
 if [ "$live" -eq 1 ]; then
-  exec "$ROOT/tools/live_study.sh" --out "$out" "${args[@]}"
+  exec /usr/bin/python3 "$ROOT/tools/live_study.py" --out "$out" "${args[@]}"
 fi
 "$BIN/trial" experiment --out "$out" "${args[@]}"
 /usr/bin/python3 "$ROOT/tools/analyze.py" "$out"

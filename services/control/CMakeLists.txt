@@ -6,4 +6,7 @@ cohelm_library(control_core
     core/path_following_law.cpp
     core/stick_map.cpp
   PUBLIC_LIBS cohelm_geometry)
-cohelm_executable(control SOURCES main.cpp control_node.cpp LIBS control_core cohelm_runtime cohelm_dds)
+# The node as a library too: the trial runner loads control.yaml through the same describe()
+# so a lockstep study runs with the parameters the live service uses.
+cohelm_library(control_node SOURCES control_node.cpp PUBLIC_LIBS control_core cohelm_runtime cohelm_dds)
+cohelm_executable(control SOURCES main.cpp LIBS control_node)
