@@ -29,7 +29,9 @@ void MetricsAccumulator::add_vision(double t_s, bool valid, double e2_m, double 
     sum_ve2_ += e2_m * e2_m;
     sum_ve3_ += e3_rad * e3_rad;
     close_episode(t_s);
-  } else if (!in_gap_ && !lost_since_) {
+    acquired_ = true;
+  } else if (acquired_ && !in_gap_ && !lost_since_) {
+    // Only after the path was first seen: a start on the end of the tape is not "lost".
     lost_since_ = t_s;
   }
 }

@@ -7,8 +7,8 @@
 // - task time: start to goal (or to the time limit when not completed).
 // - assist-active fraction: share of control status samples with the assistance acting.
 // - path-lost episodes: stretches of at least min_episode_s in which vision reports no
-//   valid path although the tape is under the reference point (not in a gap): the
-//   vehicle has left the tape.
+//   valid path although the tape is under the reference point (not in a gap), after it
+//   first saw the path: the vehicle has left the tape.
 // - largest |e2|, and the targets the (simulated) operator recognised.
 #pragma once
 
@@ -64,6 +64,7 @@ class MetricsAccumulator {
   double max_e2_{0.0};
   std::uint64_t n_status_{0}, n_active_{0};
   bool in_gap_{false};
+  bool acquired_{false};
   std::optional<double> lost_since_;
   int episodes_{0};
   double lost_s_{0.0};

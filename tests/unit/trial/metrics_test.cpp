@@ -42,6 +42,7 @@ TEST(Metrics, PathLostEpisodesCountOnlyOutsideGapsAndLongEnough) {
       m.add_vision(t, valid, 0.01, 0.02);
     }
   };
+  run(0.5, false, false);  // before the path was first seen: not lost
   run(1.0, true, false);
   run(0.5, false, false);  // lost for 0.5 s: counts
   run(1.0, true, false);
