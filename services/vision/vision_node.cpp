@@ -7,6 +7,7 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <map>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -266,9 +267,10 @@ class VisionNode {
       dds_sample_info_t si{};
       if (image_r_.take_latest(frame_, &si)) {
         const std::int64_t recv_wall_ns = dds::now_ns();
-        on_frame(frame_.get(), runtime::mono_ns(), recv_wall_ns);
+        on_frame(frame_.get(), si.publication_handle, runtime::mono_ns(), recv_wall_ns);
       }
       watch_camera(runtime::mono_s());
+      flush_status(runtime::mono_s());
       if (cfg_.node.stats_period_s > 0.0 && runtime::mono_s() >= next_stats_s_) {
         log_stats();
         next_stats_s_ = runtime::mono_s() + cfg_.node.stats_period_s;
@@ -286,6 +288,7 @@ class VisionNode {
   static constexpr dds_attach_t kFrameCookie = 1;
   static constexpr dds_attach_t kInputCookie = 2;
   static constexpr dds_attach_t kStopCookie = 3;
+  static constexpr std::size_t kMaxWriters = 16;
 
   // recv_ns: the previous drain's time, a lower bound of when every sample taken now
   // arrived, so a state sample's age is never underestimated.
@@ -361,7 +364,7 @@ class VisionNode {
   double camera_distance(std::int64_t now_ns) {
     const bool fresh =
         state_recv_ns_ && static_cast<double>(now_ns - *state_recv_ns_) * 1e-9 <= cfg_.node.state_timeout_s;
-    if (fresh != distance_known_) {
+    if (!distance_known_ || fresh != *distance_known_) {
       if (fresh)
         ctx_.log().info("camera distance known: {:.3f} m", camera_distance_m_);
       else
@@ -372,18 +375,27 @@ class VisionNode {
     return fresh ? camera_distance_m_ : std::numeric_limits<double>::quiet_NaN();
   }
 
-  // Counts the frames between this one and the previous one processed.
-  void note_seq(std::uint32_t seq, double now_s) {
-    if (last_seq_ && seq > *last_seq_) {
-      skipped_ += seq - *last_seq_ - 1;
-    } else if (last_seq_ && faults_.note(Fault::kSeqBack, now_s)) {
-      ctx_.log().warn("{}: frame seq went from {} to {} (camera restarted, or a second writer?)",
-                      image_r_.topic_name(), *last_seq_, seq);
+  // Counts the frames between this one and the previous one processed from the same
+  // writer (seq counts per camera; a second writer, e.g. a replay, has its own).
+  void note_seq(dds_instance_handle_t writer, std::uint32_t seq, double now_s) {
+    const auto it = last_seq_.find(writer);
+    if (it == last_seq_.end()) {
+      // Writers come and go (a restarted vehicle_io is a new one); keep the map small.
+      if (last_seq_.size() >= kMaxWriters) last_seq_.clear();
+      last_seq_.emplace(writer, seq);
+      return;
     }
-    last_seq_ = seq;
+    if (seq > it->second) {
+      skipped_ += seq - it->second - 1;
+    } else if (faults_.note(Fault::kSeqBack, now_s)) {
+      ctx_.log().warn("{}: frame seq of one writer went from {} to {} (logged once per burst)",
+                      image_r_.topic_name(), it->second, seq);
+    }
+    it->second = seq;
   }
 
-  void on_frame(const ImageMsg& im, std::int64_t recv_mono_ns, std::int64_t recv_wall_ns) {
+  void on_frame(const ImageMsg& im, dds_instance_handle_t writer, std::int64_t recv_mono_ns,
+                std::int64_t recv_wall_ns) {
     const double now_s = static_cast<double>(recv_mono_ns) * 1e-9;
     if (camera_missing_)
       ctx_.log().info("{}: frames again after {:.1f} s", image_r_.topic_name(), now_s - last_frame_s_);
@@ -391,8 +403,10 @@ class VisionNode {
     last_frame_s_ = now_s;
     Observation obs;
     try {
-      note_seq(im.seq, now_s);
+      note_seq(writer, im.seq, now_s);
       const double h_m = camera_distance(recv_mono_ns);
+      // Cyclone's writer refuses an out-of-range enum, but an encoding added to the IDL
+      // later (or another DDS) can still deliver one: never cast it blindly.
       const auto enc = static_cast<long long>(im.encoding);
       if (enc < 0 || enc >= static_cast<long long>(msgs::EnumInfo<cohelm_camera_Encoding>::names.size())) {
         obs.status = ObservationStatus::kBadFrame;
@@ -465,19 +479,31 @@ class VisionNode {
     log_status_change(o, im.seq, now_s);
   }
 
-  // Logs transitions between statuses (a gap, losing the path), not every frame; a status
-  // entered again within fault_log_quiet_s (flicker at a gap edge) is not logged again.
+  // Logs transitions between statuses (a gap, losing the path), not every frame. Within
+  // fault_log_quiet_s of the previous such line (flicker at a gap edge) a change is only
+  // counted; the status it settled on is logged once the quiet time has passed
+  // (flush_status), so the log never ends on a stale status.
   void log_status_change(const Observation& o, std::uint32_t seq, double now_s) {
     if (o.status == ObservationStatus::kBadFrame) return;  // logged per burst above
     if (last_status_ && *last_status_ == o.status) return;
     last_status_ = o.status;
-    std::optional<double>& logged = status_logged_s_[static_cast<std::size_t>(o.status)];
-    if (logged && now_s - *logged <= cfg_.node.fault_log_quiet_s) return;
-    logged = now_s;
-    if (o.valid)
-      ctx_.log().info("frame {}: path OK (e2 {:.3f} m, e3 {:.3f} rad)", seq, o.e2_m, o.e3_rad);
+    last_status_text_ = o.valid ? fmt::format("path OK (e2 {:.3f} m, e3 {:.3f} rad)", o.e2_m, o.e3_rad)
+                                : fmt::format("path invalid, {}: {}", to_string(o.status), o.reason);
+    last_status_seq_ = seq;
+    ++status_changes_;
+    flush_status(now_s);
+  }
+
+  void flush_status(double now_s) {
+    if (status_changes_ == 0) return;
+    if (status_log_s_ && now_s - *status_log_s_ <= cfg_.node.fault_log_quiet_s) return;
+    if (status_changes_ == 1)
+      ctx_.log().info("frame {}: {}", last_status_seq_, last_status_text_);
     else
-      ctx_.log().info("frame {}: path invalid, {}: {}", seq, to_string(o.status), o.reason);
+      ctx_.log().info("frame {}: {} ({} changes since the last status line)", last_status_seq_,
+                      last_status_text_, status_changes_);
+    status_log_s_ = now_s;
+    status_changes_ = 0;
   }
 
   void watch_camera(double now_s) {
@@ -517,8 +543,8 @@ class VisionNode {
   std::optional<std::pair<std::int64_t, std::uint32_t>> start_;  // (stamp_ns, trial_index) of the last start
   double camera_distance_m_{0.0};
   std::optional<std::int64_t> state_recv_ns_;
-  bool distance_known_{false};
-  std::optional<std::uint32_t> last_seq_;
+  std::optional<bool> distance_known_;                       // as last logged
+  std::map<dds_instance_handle_t, std::uint32_t> last_seq_;  // per camera writer
   std::optional<ObservationStatus> last_status_;
   double last_frame_s_{0.0};
   bool camera_missing_{false};
@@ -529,7 +555,10 @@ class VisionNode {
   std::uint64_t valid_{0};
   static constexpr std::size_t kStatuses = static_cast<std::size_t>(ObservationStatus::kNoCameraDistance) + 1;
   std::array<std::uint64_t, kStatuses> by_status_{};
-  std::array<std::optional<double>, kStatuses> status_logged_s_{};
+  std::string last_status_text_;  // what flush_status() logs
+  std::uint32_t last_status_seq_{0};
+  std::uint64_t status_changes_{0};  // since the last status line
+  std::optional<double> status_log_s_;
 };
 
 }  // namespace

@@ -1,12 +1,13 @@
 // The vision node: the DDS shell around VisionPipeline (core/vision_pipeline.hpp).
 //
-// It blocks on a WaitSet (camera/image data + the shutdown guard). On each wake-up it
-// first drains mission/path (a new PathMap -> new tag table, pipeline reset), trial/event
-// (TRIAL_START -> pipeline reset: the vehicle jumps back to the start) and vehicle/state
-// (camera_distance_m -> h_m), then takes only the NEWEST camera frame (take_latest): when
-// it falls behind, the frames in between are skipped, and counted from the gaps in the
-// frames' seq (so frames lost in transport are counted too). Every processed frame gives
-// one vision/path sample with that frame's stamp and seq, valid or not.
+// It blocks on a WaitSet (the four readers' data and the shutdown guard). On each wake-up
+// it first drains mission/path (a new PathMap -> new tag table, pipeline reset),
+// trial/event (TRIAL_START -> pipeline reset: the vehicle jumps back to the start) and
+// vehicle/state (camera_distance_m -> h_m), then takes only the NEWEST camera frame
+// (take_latest): when it falls behind, the frames in between are skipped, and counted from
+// the gaps in the frames' seq, per camera writer (frames lost in transport count too; a
+// seq that goes back is logged, not counted). Every processed frame gives one vision/path
+// sample with that frame's stamp and seq, valid or not.
 //
 // h_m: the latest vehicle/state's camera_distance_m if it was RECEIVED (CLOCK_MONOTONIC)
 // within vision.state_timeout_s, else NaN, so the core reports NO_CAMERA_DISTANCE.
@@ -21,7 +22,7 @@
 // size, unusable intrinsics) or an exception thrown while handling a frame (caught per
 // frame; published as BAD_FRAME "internal error") is counted and logged once per burst
 // (a burst ends after vision.fault_log_quiet_s without that fault). A non-finite
-// camera_distance_m or a PathMap with non-finite tag curvatures is dropped the same way.
+// camera_distance_m or a PathMap with a non-finite field is dropped the same way.
 //
 // Single-threaded: run() owns the readers, the writer and the pipeline on the calling
 // thread.
