@@ -1,0 +1,170 @@
+// Cost of one haptic loop cycle and of its parts (figures, not tests): the simulated device
+// with and without its operator, the loop body, the SDL device polled on the calling thread
+// (SDL_PumpEvents + reads, against SDL's virtual joystick), and the mailboxes.
+#include <SDL2/SDL.h>
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "services/haptic_console/console_node.hpp"
+#include "services/haptic_console/devices/sdl_device.hpp"
+#include "services/haptic_console/devices/sim_device.hpp"
+
+namespace hc = cohelm::haptic_console;
+namespace geo = cohelm::geometry;
+
+namespace {
+
+hc::DeviceInputs guided(double t) {
+  hc::DeviceInputs in;
+  in.t_s = t;
+  in.dt_s = 1e-3;
+  in.guidance = hc::GuidanceSample{t, 0.2, 4.0, 0.1, true, 1.0};
+  return in;
+}
+
+void BM_SimDeviceNoHand(benchmark::State& st) {
+  hc::SimDeviceParams p;
+  p.operator_enabled = false;
+  hc::SimDevice dev(hc::ConsoleParams{}, p);
+  double t = 0.0;
+  for (auto _ : st) benchmark::DoNotOptimize(dev.step(guided(t += 1e-3)));
+}
+BENCHMARK(BM_SimDeviceNoHand);
+
+// The operator on a 20 m straight path with targets every metre, moved by a kinematic vehicle.
+void BM_SimDeviceWithOperator(benchmark::State& st) {
+  hc::SimDevice dev(hc::ConsoleParams{}, hc::SimDeviceParams{});
+  hc::OperatorWorld w;
+  w.path = geo::Path({}, {{20.0, 0.0}});
+  for (int i = 1; i < 20; ++i) w.targets.push_back({{static_cast<double>(i), 0.4}, 0.08, 3});
+  dev.offer(std::make_unique<hc::SimParticipant>(
+      hc::SimParticipant{hc::SimOperator({}, w, hc::YawMap{}, hc::SpeedMap{}), 1}));
+  const hc::YawMap h;
+  geo::Pose2 q{0.0, 0.02, 0.0};
+  double t = 0.0;
+  hc::DeviceOutputs o;
+  for (auto _ : st) {
+    t += 1e-3;
+    hc::DeviceInputs in = guided(t);
+    in.truth = hc::TruthSample{t, q, {o.speed_m_s, 0.0}, h.omega(o.phi_y_rad)};
+    o = dev.step(in);
+    q.x += 1e-3 * o.speed_m_s * std::cos(q.theta);
+    q.y += 1e-3 * o.speed_m_s * std::sin(q.theta);
+    q.theta += 1e-3 * h.omega(o.phi_y_rad);
+    if (q.x > 19.0) q = {0.0, 0.02, 0.0};
+  }
+  dev.collect();
+}
+BENCHMARK(BM_SimDeviceWithOperator);
+
+void BM_ConsoleLoopCycleNoHand(benchmark::State& st) {
+  hc::SimDeviceParams p;
+  p.operator_enabled = false;
+  hc::SimDevice dev(hc::ConsoleParams{}, p);
+  hc::ConsoleLoop loop(dev, hc::LoopParams{});
+  hc::LoopInbox in;
+  hc::Latest<hc::LoopInbox> in_box;
+  hc::Latest<hc::LoopOutbox> out_box;
+  double t = 0.0;
+  for (auto _ : st) {
+    t += 1e-3;
+    in.guidance = hc::GuidanceSample{t, 0.2, 4.0, 0.1, true, 1.0};
+    in_box.write(in);  // the DDS thread's side, here on the same thread
+    in_box.read();
+    out_box.write(loop.cycle(t, 1e-3, in_box.current()));
+  }
+}
+BENCHMARK(BM_ConsoleLoopCycleNoHand);
+
+// SDL on the loop thread (sdl.io_thread false): what one cycle's SDL calls cost.
+void BM_SdlDeviceInline(benchmark::State& st) {
+  SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
+  SDL_InitSubSystem(SDL_INIT_JOYSTICK);
+  hc::SdlParams p;
+  p.io_thread = false;
+  p.require_arm = false;
+  hc::SdlDevice dev(p, hc::HapticParams{}, hc::SpeedMapParams{}, hc::YawMapParams{});
+  dev.start();
+  SDL_VirtualJoystickDesc d;
+  SDL_zero(d);
+  d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+  d.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
+  d.naxes = 4;
+  d.nbuttons = 4;
+  const int idx = SDL_JoystickAttachVirtualEx(&d);
+  SDL_Joystick* js = SDL_JoystickOpen(idx);
+  double t = 0.0;
+  int i = 0;
+  for (auto _ : st) {
+    if (st.range(0) != 0) SDL_JoystickSetVirtualAxis(js, 0, static_cast<Sint16>((i++ % 2000) - 1000));
+    benchmark::DoNotOptimize(dev.step(guided(t += 1e-3)));
+  }
+  st.counters["poll_mean_us"] =
+      dev.timings().poll_sum_us.load() / static_cast<double>(dev.timings().polls.load());
+  st.counters["poll_max_us"] = dev.timings().poll_max_us.load();
+  dev.stop();
+  SDL_JoystickClose(js);
+  SDL_JoystickDetachVirtual(idx);
+  SDL_QuitSubSystem(SDL_INIT_JOYSTICK);
+}
+BENCHMARK(BM_SdlDeviceInline)->Arg(0)->Arg(1)->ArgName("axis_moves");
+
+// The same at the loop's pace (one poll per 1 ms, 3 s): the distribution a 1 kHz loop would
+// see, without the back-to-back polling above (which measures preemption more than SDL).
+void BM_SdlPollAt1kHz(benchmark::State& st) {
+  SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
+  SDL_InitSubSystem(SDL_INIT_JOYSTICK);
+  hc::SdlParams p;
+  p.io_thread = false;
+  p.require_arm = false;
+  hc::SdlDevice dev(p, hc::HapticParams{}, hc::SpeedMapParams{}, hc::YawMapParams{});
+  dev.start();
+  SDL_VirtualJoystickDesc d;
+  SDL_zero(d);
+  d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+  d.naxes = 4;
+  d.nbuttons = 4;
+  const int idx = SDL_JoystickAttachVirtualEx(&d);
+  SDL_Joystick* js = SDL_JoystickOpen(idx);
+  std::vector<double> us;
+  for (auto _ : st) {
+    us.clear();
+    for (int i = 0; i < 3000; ++i) {
+      SDL_JoystickSetVirtualAxis(js, 0, static_cast<Sint16>((i % 2000) - 1000));
+      const auto a = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(dev.step(guided(1e-3 * i)));
+      us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  std::sort(us.begin(), us.end());
+  st.counters["p50_us"] = us[us.size() / 2];
+  st.counters["p99_us"] = us[us.size() * 99 / 100];
+  st.counters["max_us"] = us.back();
+  dev.stop();
+  SDL_JoystickClose(js);
+  SDL_JoystickDetachVirtual(idx);
+  SDL_QuitSubSystem(SDL_INIT_JOYSTICK);
+}
+BENCHMARK(BM_SdlPollAt1kHz)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_LatestWriteRead(benchmark::State& st) {
+  hc::Latest<hc::LoopOutbox> box;
+  hc::LoopOutbox o;
+  for (auto _ : st) {
+    ++o.cycle;
+    box.write(o);
+    box.read();
+    benchmark::DoNotOptimize(box.current().cycle);
+  }
+}
+BENCHMARK(BM_LatestWriteRead);
+
+}  // namespace
+
+BENCHMARK_MAIN();
