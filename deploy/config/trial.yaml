@@ -9,14 +9,10 @@ experiment:
   time_limit_s: 120  # [1, 3600] s; a trial not at the goal by then ends
   control_rate_hz: 50  # [10, 500] Hz; control cycle rate
   series_rate_hz: 20  # [1, 100] Hz; time-series rows per second
-camera:
-  width_px: 640  # [64, 4096] px; image width
-  height_px: 480  # [48, 4096] px; image height
-  hfov_rad: 1.3962634  # [0.2, 2.8] rad; horizontal field of view
-  distance_m: 0.7  # [0.1, 5] m; camera to surface
-  rate_hz: 30  # [1, 120] Hz; frame rate
-  jpeg: false  # true or false; encode and decode every frame as JPEG, as the live system does
-  jpeg_quality: 85  # [10, 100] 1; JPEG quality
+  jpeg: false  # true or false; encode and decode every frame as JPEG in the lockstep loop, as the live system does (slower)
+services:
+  control_config: ""  # any text; control config the study uses (empty: deploy/config/control.yaml, what the live service reads)
+  vehicle_io_config: ""  # any text; vehicle_io config the study uses (empty: deploy/config/vehicle_io.yaml)
 metrics:
   min_episode_s: 0.3  # [0, 10] s; shortest path-lost episode counted (vision invalid outside a gap)
 live:

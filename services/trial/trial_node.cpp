@@ -6,7 +6,9 @@
 #include <thread>
 
 #include "common/dds/typed.hpp"
+#include "services/control/control_node.hpp"
 #include "services/haptic_console/core/population.hpp"
+#include "services/vehicle_io/vehicle_io_node.hpp"
 #include "services/trial/trial_io.hpp"
 
 #ifndef COHELM_VERSION
@@ -26,13 +28,12 @@ void describe(config::Binder& b, Config& c) {
   b.num("experiment.time_limit_s", c.lockstep.time_limit_s, 1.0, 3600.0, "s", "a trial not at the goal by then ends");
   b.num("experiment.control_rate_hz", c.lockstep.control_rate_hz, 10.0, 500.0, "Hz", "control cycle rate");
   b.num("experiment.series_rate_hz", c.lockstep.series_rate_hz, 1.0, 100.0, "Hz", "time-series rows per second");
-  b.integer("camera.width_px", c.lockstep.camera.width_px, 64, 4096, "px", "image width");
-  b.integer("camera.height_px", c.lockstep.camera.height_px, 48, 4096, "px", "image height");
-  b.num("camera.hfov_rad", c.lockstep.camera.hfov_rad, 0.2, 2.8, "rad", "horizontal field of view");
-  b.num("camera.distance_m", c.lockstep.camera.distance_m, 0.1, 5.0, "m", "camera to surface");
-  b.num("camera.rate_hz", c.lockstep.camera.rate_hz, 1.0, 120.0, "Hz", "frame rate");
-  b.flag("camera.jpeg", c.lockstep.camera.jpeg, "encode and decode every frame as JPEG, as the live system does");
-  b.integer("camera.jpeg_quality", c.lockstep.camera.jpeg_quality, 10, 100, "1", "JPEG quality");
+  b.flag("experiment.jpeg", c.lockstep.camera.jpeg,
+         "encode and decode every frame as JPEG in the lockstep loop, as the live system does (slower)");
+  b.text("services.control_config", c.control_config,
+         "control config the study uses (empty: deploy/config/control.yaml, what the live service reads)");
+  b.text("services.vehicle_io_config", c.vehicle_io_config,
+         "vehicle_io config the study uses (empty: deploy/config/vehicle_io.yaml)");
   b.num("metrics.min_episode_s", c.lockstep.metrics.min_episode_s, 0.0, 10.0, "s",
         "shortest path-lost episode counted (vision invalid outside a gap)");
   b.num("live.time_limit_s", c.live_time_limit_s, 1.0, 3600.0, "s", "a live trial not at the goal by then is aborted");
@@ -63,9 +64,10 @@ nlohmann::ordered_json meta_json(const Config& cfg, const Options& o, const std:
   m["seed"] = seed;
   m["scenario_file"] = scenario_file;
   m["vision_in_loop"] = cfg.lockstep.vision_in_loop;
-  m["camera"] = {{"width_px", cfg.lockstep.camera.width_px}, {"height_px", cfg.lockstep.camera.height_px},
-                 {"hfov_rad", cfg.lockstep.camera.hfov_rad}, {"distance_m", cfg.lockstep.camera.distance_m},
-                 {"rate_hz", cfg.lockstep.camera.rate_hz}, {"jpeg", cfg.lockstep.camera.jpeg}};
+  const auto& cam = cfg.lockstep.camera;
+  m["camera"] = {{"width_px", cam.model.width_px}, {"height_px", cam.model.height_px}, {"fx_px", cam.model.fx_px},
+                 {"distance_m", cam.distance_m}, {"rate_hz", cam.rate_hz}, {"jpeg", cam.jpeg}};
+  m["control_rate_hz"] = cfg.lockstep.control_rate_hz;
   nlohmann::ordered_json ann = nlohmann::ordered_json::object();
   for (const auto& kv : o.meta) {
     const auto eq = kv.find('=');
@@ -81,13 +83,42 @@ fs::path run_dir(const Options& o) {
   return p;
 }
 
+std::string service_config(const std::string& given, const std::string& service) {
+  if (!given.empty()) return given;
+  const std::string p = runtime::default_config_path(service);
+  if (p.empty()) throw config::ConfigError("services." + service + "_config: deploy/config/" + service + ".yaml not found");
+  return p;
+}
+
 }  // namespace
+
+LockstepConfig lockstep_config(const Config& cfg) {
+  LockstepConfig lc = cfg.lockstep;
+  // control: the same keys and checks the control service applies.
+  const auto cc = config::load<control::Config>(service_config(cfg.control_config, "control"), {}, &control::describe);
+  lc.control = control::core_params(cc);
+  lc.control_rate_hz = cc.rate_hz;
+  // vehicle_io (sim): the hull, thrusters, onboard controller, current, gate and camera.
+  const auto vc = config::load<vehicle_io::Config>(service_config(cfg.vehicle_io_config, "vehicle_io"), {},
+                                                   &vehicle_io::describe);
+  const vehicle_io::SimBackendParams sp = vehicle_io::sim_params(vc);
+  lc.vehicle = sp.vehicle;
+  lc.gate = vc.gate;
+  lc.render = sp.render;
+  lc.camera.model = sp.camera;
+  lc.camera.distance_m = sp.start_depth_m - sp.mount_height_m;
+  lc.camera.rate_hz = vc.rates.camera_hz;
+  lc.camera.jpeg_quality = sp.jpeg_quality;
+  lc.camera.noise_seed = sp.noise_seed;
+  return lc;
+}
 
 int run_experiment(runtime::Context& ctx, const Config& cfg_in, const Options& o) {
   Config cfg = cfg_in;
   if (o.participants > 0) cfg.participants = o.participants;
   if (o.seed >= 0) cfg.seed = o.seed;
   if (!o.scenario.empty()) cfg.scenario = o.scenario;
+  cfg.lockstep = lockstep_config(cfg);
   const std::string file = scenario::find_scenario(cfg.scenario);
   const scenario::Scenario sc = scenario::load_scenario(file);
   const auto seed = static_cast<std::uint64_t>(cfg.seed);
@@ -95,7 +126,7 @@ int run_experiment(runtime::Context& ctx, const Config& cfg_in, const Options& o
   const auto population = haptic_console::draw_population({}, seed, static_cast<std::size_t>(cfg.participants));
   std::unique_ptr<vehicle_io::SurfaceRenderer> renderer;
   if (cfg.lockstep.vision_in_loop)
-    renderer = std::make_unique<vehicle_io::SurfaceRenderer>(sc, camera_model(cfg.lockstep.camera), cfg.lockstep.render);
+    renderer = std::make_unique<vehicle_io::SurfaceRenderer>(sc, cfg.lockstep.camera.model, cfg.lockstep.render);
   const fs::path run = run_dir(o);
   ctx.log().info("experiment: {} participants x MC/CC on {} ({} trials, {} threads, vision {}) -> {}", cfg.participants,
                  sc.name, schedule.size(), cfg.threads, cfg.lockstep.vision_in_loop ? "in the loop" : "ideal",

@@ -21,6 +21,8 @@ struct Config {
   int threads{2};
   bool vision_in_loop{true};
   LockstepConfig lockstep{};
+  std::string control_config;     ///< empty: deploy/config/control.yaml
+  std::string vehicle_io_config;  ///< empty: deploy/config/vehicle_io.yaml
   // live
   double live_time_limit_s{120.0};
   double live_settle_s{1.0};
@@ -40,6 +42,11 @@ struct Options {
   std::string scenario;       ///< overrides the config when not empty
   std::vector<std::string> meta;  ///< KEY=VALUE stored in meta.json
 };
+
+/// The lockstep parameters: the trial's own keys, and the cores' parameters loaded from the
+/// services' config files through the services' own describe() and checks, so a lockstep
+/// study runs the system the live services run. Throws config::ConfigError.
+LockstepConfig lockstep_config(const Config& cfg);
 
 int run_experiment(runtime::Context& ctx, const Config& cfg, const Options& o);
 int run_live(runtime::Context& ctx, const Config& cfg, const Options& o);

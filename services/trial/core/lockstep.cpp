@@ -39,10 +39,6 @@ vision::TagTable tag_table(const scenario::Scenario& sc) {
   return t;
 }
 
-geometry::CameraModel camera_model(const CameraSetup& c) {
-  return geometry::CameraModel::from_fov(c.width_px, c.height_px, c.hfov_rad);
-}
-
 TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scenario& sc, const ScheduledTrial& trial,
                                 const hc::OperatorParams& op_params, const vehicle_io::SurfaceRenderer* shared) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -50,7 +46,7 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
   out.trial = trial;
   out.targets_total = static_cast<int>(sc.targets.size());
 
-  const geometry::CameraModel cam = camera_model(cfg.camera);
+  const geometry::CameraModel& cam = cfg.camera.model;
   std::unique_ptr<vehicle_io::SurfaceRenderer> own;
   if (cfg.vision_in_loop && shared == nullptr) {
     own = std::make_unique<vehicle_io::SurfaceRenderer>(sc, cam, cfg.render);
@@ -105,7 +101,7 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
       control::PathSample ps;
       ps.stamp_ns = t_ns;
       if (cfg.vision_in_loop) {
-        shared->render(vehicle.pose(), cfg.camera.distance_m, mix_seed(trial.seed, frame_index), img);
+        shared->render(vehicle.pose(), cfg.camera.distance_m, mix_seed(mix_seed(trial.seed, cfg.camera.noise_seed), frame_index), img);
         vision::Observation ob;
         if (cfg.camera.jpeg) {
           vehicle_io::encode_jpeg(img, cfg.camera.jpeg_quality, jpeg);

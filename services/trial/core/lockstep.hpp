@@ -37,13 +37,13 @@
 namespace cohelm::trial {
 
 struct CameraSetup {
-  int width_px{640};            ///< default 640, [64, 4096], px
-  int height_px{480};           ///< default 480, [48, 4096], px
-  double hfov_rad{1.3962634};   ///< default 80 deg, [0.2, 2.8], rad
+  /// Intrinsics and optical-centre offset (the live service's: vehicle_io camera_* keys).
+  geometry::CameraModel model{geometry::CameraModel::from_fov(640, 480, 80.0 * geometry::kPi / 180.0)};
   double distance_m{0.7};       ///< camera -> surface, default 0.7, [0.1, 5], m
   double rate_hz{30.0};         ///< default 30, [1, 120], Hz
   bool jpeg{false};             ///< encode + decode JPEG in the loop like the live system, default false
   int jpeg_quality{85};         ///< [10, 100]
+  std::uint64_t noise_seed{1};  ///< base of the per-frame noise seeds
 };
 
 struct LockstepConfig {
@@ -85,8 +85,6 @@ struct TrialOutcome {
 haptic_console::OperatorWorld operator_world(const scenario::Scenario& sc);
 /// The vision tag table of a scenario (tag id -> curvature after it).
 vision::TagTable tag_table(const scenario::Scenario& sc);
-/// The camera model of a setup.
-geometry::CameraModel camera_model(const CameraSetup& c);
 
 /// Runs one trial. The renderer may be shared between calls on the same scenario and
 /// camera (it is only read); pass nullptr to make one. Throws std::invalid_argument for

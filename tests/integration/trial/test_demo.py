@@ -1,0 +1,91 @@
+"""The demo end to end in its short form (CI): every service a real process over DDS on
+loopback, MC then CC on the s_curve scenario with the same simulated participant; then the
+same participant in lockstep, whose RMSEs must agree with the live ones within a stated
+tolerance (the consistency test)."""
+import json
+import math
+import os
+import subprocess
+import tempfile
+import unittest
+from pathlib import Path
+
+ROOT = Path(os.environ["COHELM_SOURCE_DIR"])
+BIN = Path(os.environ["COHELM_BIN_DIR"])
+BUILD = BIN.parent
+SCENARIO = "s_curve"
+
+# Live and lockstep run the same cores on the same participant, but live timing (DDS
+# latency, 50 Hz and 30 Hz loops that are not phase-locked, scheduling on a shared machine)
+# differs, so the trajectories are not identical. The RMSE of each mode must agree within
+# 35 % of the lockstep value or 1 cm / 0.02 rad, whichever is larger.
+REL_TOL = 0.35
+ABS_TOL = {"rmse_e2_m": 0.01, "rmse_e3_rad": 0.02}
+
+
+def run(cmd, timeout, env=None):
+    p = subprocess.run(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                       timeout=timeout)
+    return p.returncode, p.stdout
+
+
+class Demo(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix="cohelm_demo_")
+        cls.run_dir = Path(cls.tmp.name) / "run"
+        env = dict(os.environ, COHELM_BUILD_DIR=str(BUILD))
+        cls.rc, cls.out = run([str(ROOT / "tools" / "demo.sh"), "--scenario", SCENARIO, "--out", str(cls.run_dir)],
+                              timeout=300, env=env)
+        print(cls.out[-3000:])
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_demo_succeeds_and_every_process_exits_0(self):
+        self.assertEqual(self.rc, 0, self.out[-2000:])
+        logs = self.run_dir / "logs"
+        for svc in ("vehicle_io", "vision", "control", "haptic_console", "recorder"):
+            text = (logs / f"{svc}.log").read_text(errors="replace")
+            self.assertIn("stopped (exit 0)", text, f"{svc} did not stop cleanly")
+        self.assertIn("stopped (exit 0)", (logs / "trial.log").read_text(errors="replace"))
+
+    def test_summary_has_both_trials_with_finite_values(self):
+        summary = json.loads((self.run_dir / "summary.json").read_text())
+        self.assertEqual([t["mode"] for t in summary], ["MC", "CC"])
+        for t in summary:
+            for key in ("rmse_e2_m", "rmse_e3_rad", "time_s", "assist_active_fraction"):
+                self.assertTrue(math.isfinite(t[key]), f"{t['mode']} {key} = {t[key]}")
+            self.assertTrue(t["completed"], t)
+        self.assertEqual(summary[0]["assist_active_fraction"], 0.0)
+        self.assertGreater(summary[1]["assist_active_fraction"], 0.5)
+        self.assertTrue((self.run_dir / "report.md").exists())
+        self.assertTrue(any((self.run_dir / "figures").glob("*.png")))
+
+    def test_recording_holds_every_stream(self):
+        rec = self.run_dir / "recording"
+        meta = json.loads((rec / "meta.json").read_text())
+        for topic in ("camera/image", "vehicle/state", "vision/path", "operator/input", "control/command",
+                      "control/status", "sim/truth", "trial/event"):
+            self.assertGreater(meta["samples"][topic], 0, topic)
+        self.assertEqual(meta["write_errors"], 0)
+        self.assertIn("control", meta["configs"])
+
+    def test_live_and_lockstep_agree(self):
+        self.assertEqual(self.rc, 0)
+        lock = Path(self.tmp.name) / "lockstep"
+        rc, out = run([str(BIN / "trial"), "experiment", "--participants", "1", "--seed", "1", "--scenario",
+                       SCENARIO, "--out", str(lock)], timeout=120)
+        self.assertEqual(rc, 0, out[-2000:])
+        live = {t["mode"]: t for t in json.loads((self.run_dir / "summary.json").read_text())}
+        step = {t["mode"]: t for t in json.loads((lock / "summary.json").read_text())}
+        for mode in ("MC", "CC"):
+            for key, abs_tol in ABS_TOL.items():
+                a, b = live[mode][key], step[mode][key]
+                print(f"consistency {mode} {key}: live {a:.4f}, lockstep {b:.4f}")
+                self.assertLessEqual(abs(a - b), max(REL_TOL * b, abs_tol), f"{mode} {key}")
+
+
+if __name__ == "__main__":
+    unittest.main()
