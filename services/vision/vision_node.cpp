@@ -11,7 +11,6 @@
 #include <optional>
 #include <span>
 #include <string_view>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -564,17 +563,7 @@ class VisionNode {
 }  // namespace
 
 int run(runtime::Context& ctx, const Config& cfg) {
-  VisionConfig core;
-  try {
-    core = core_config(cfg);
-  } catch (const config::ConfigError&) {
-    // runtime::detail::run_common wakes its signal thread with SIGUSR2 when the body
-    // returns; a body that returns within a few ms of the start can beat that thread to
-    // blocking SIGUSR2 and the process then dies by the signal instead of exiting 2 (the
-    // control node measured it). Give the thread time to get there.
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    throw;
-  }
+  const VisionConfig core = core_config(cfg);
   VisionNode node(ctx, cfg, core);
   ctx.ready();
   return node.spin();

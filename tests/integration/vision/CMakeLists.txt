@@ -11,3 +11,9 @@ if(TARGET vehicle_io_render_core)
     LIBS vision_it_support vehicle_io_render_core vision_core yaml-cpp DOMAIN 50 TIMEOUT 180)
   add_dependencies(it_vision_fed vision)
 endif()
+
+# Fed by the real simulator (vehicle_io --backend sim), driven by this process.
+if(TARGET vehicle_io)
+  cohelm_test(it_vision_sim SOURCES sim_test.cpp LIBS vision_it_support DOMAIN 51 TIMEOUT 180)
+  add_dependencies(it_vision_sim vision vehicle_io)
+endif()
