@@ -242,13 +242,14 @@ namespace {
 
 // A core constructor's "<component>: <field> must ..." as "<key>: must ...".
 [[noreturn]] void rethrow_as_config(const std::invalid_argument& e) {
-  static const std::array<std::pair<std::string_view, std::string_view>, 6> kPrefix{
+  static const std::array<std::pair<std::string_view, std::string_view>, 7> kPrefix{
       {{"arm", "operator.arm."},
        {"haptic", "haptic."},
        {"sim operator", "operator."},
        {"speed map", "speed."},
        {"stick", "stick."},
-       {"yaw map", "yaw."}}};
+       {"yaw map", "yaw."},
+       {"sdl", "sdl."}}};
   const std::string msg = e.what();
   const std::size_t colon = msg.find(": ");
   if (colon != std::string::npos) {
@@ -288,7 +289,6 @@ void validate(const Config& c) {
       const SdlDevice sdl(c.sdl, cp.haptic, cp.speed, cp.yaw);
     }
   } catch (const std::invalid_argument& e) {
-    if (std::string_view(e.what()).rfind("sdl: ", 0) == 0) throw config::ConfigError(e.what());
     rethrow_as_config(e);
   }
   if (c.loop.rate_hz < 2.0 * c.publish_rate_hz) {

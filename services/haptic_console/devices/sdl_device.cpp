@@ -262,8 +262,9 @@ SdlDevice::SdlDevice(const SdlParams& p, const HapticParams& haptic, const Speed
   require(p.longitudinal_axis >= 0 && p.longitudinal_axis <= 15, w, "longitudinal_axis in [0, 15]");
   require(p.lateral_axis != p.longitudinal_axis, w, "lateral_axis and longitudinal_axis differ");
   require(p.axis_deadband >= 0.0 && p.axis_deadband < 0.5, w, "axis_deadband in [0, 0.5)");
-  for (int b : {p.button_assist_off, p.button_mode_toggle, p.button_arm})
-    require(b >= -1 && b <= 31, w, "buttons in [-1, 31]");
+  require(p.button_assist_off >= -1 && p.button_assist_off <= 31, w, "button_assist_off in [-1, 31]");
+  require(p.button_mode_toggle >= -1 && p.button_mode_toggle <= 31, w, "button_mode_toggle in [-1, 31]");
+  require(p.button_arm >= -1 && p.button_arm <= 31, w, "button_arm in [-1, 31]");
   require(p.arm_centre_max > 0.0 && p.arm_centre_max <= 1.0, w, "arm_centre_max in (0, 1]");
   require(p.force_max_n > 0.0 && p.force_max_n <= 50.0, w, "force_max_n in (0, 50]");
   require(in_range(p.io_rate_hz, 100.0, 2000.0), w, "io_rate_hz in [100, 2000]");
