@@ -269,7 +269,7 @@ void DisplayWindow::main() {
     }
     cv::destroyWindow(p_.window_name);
     cv::waitKey(1);
-  } catch (const cv::Exception&) {
+  } catch (const std::exception&) {  // cv::Exception from HighGUI, or a failed allocation
     failed_.store(true);
   }
 }

@@ -345,7 +345,7 @@ void SdlDevice::stop() {
 
 DeviceOutputs SdlDevice::step(const DeviceInputs& in) {
   SdlReading r;
-  if (joy_ != nullptr && !p_.io_thread) {
+  if (!p_.io_thread && joy_ != nullptr) {  // joy_ belongs to the SDL thread otherwise
     r = joy_->poll(in.t_s);
   } else {
     reading_box_.read();
@@ -377,7 +377,7 @@ DeviceOutputs SdlDevice::step(const DeviceInputs& in) {
   out.haptic = haptic_.step(in.t_s, in.dt_s, armed_ ? in.guidance : kNoGuidance, stick, r.connected);
   double level = r.connected ? out.haptic.motor_force_n / p_.force_max_n : 0.0;
   if (p_.force_invert) level = -level;
-  if (joy_ != nullptr && !p_.io_thread) {
+  if (!p_.io_thread && joy_ != nullptr) {  // joy_ belongs to the SDL thread otherwise
     joy_->set_force(level);
   } else {
     force_box_.write(level);
