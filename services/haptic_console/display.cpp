@@ -15,15 +15,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "services/haptic_console/devices/mono_clock.hpp"
+
 namespace cohelm::haptic_console {
 
 namespace {
-
-double mono_now_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 cv::Point to_point(const geometry::Pixel& px, double sx, double sy) {
   return {static_cast<int>(std::lround(px.u * sx)), static_cast<int>(std::lround(px.v * sy))};

@@ -10,16 +10,11 @@
 #include <stdexcept>
 
 #include "services/haptic_console/core/param_check.hpp"
+#include "services/haptic_console/devices/mono_clock.hpp"
 
 namespace cohelm::haptic_console {
 
 namespace {
-
-double mono_now_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 void atomic_max(std::atomic<double>& a, double v) {
   double cur = a.load(std::memory_order_relaxed);

@@ -81,23 +81,45 @@ void BM_ConsoleLoopCycleNoHand(benchmark::State& st) {
 }
 BENCHMARK(BM_ConsoleLoopCycleNoHand);
 
+// An SdlDevice polled on the calling thread with one virtual joystick attached.
+struct InlineSdl {
+  static hc::SdlParams params() {
+    hc::SdlParams p;
+    p.io_thread = false;
+    p.require_arm = false;
+    return p;
+  }
+  bool up = [] {
+    SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
+    return SDL_InitSubSystem(SDL_INIT_JOYSTICK) == 0;
+  }();
+  hc::SdlDevice dev{params(), hc::HapticParams{}, hc::SpeedMapParams{}, hc::YawMapParams{}};
+  int idx{-1};
+  SDL_Joystick* js{nullptr};
+  InlineSdl() {
+    dev.start();
+    SDL_VirtualJoystickDesc d;
+    SDL_zero(d);
+    d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+    d.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
+    d.naxes = 4;
+    d.nbuttons = 4;
+    idx = SDL_JoystickAttachVirtualEx(&d);
+    js = SDL_JoystickOpen(idx);
+  }
+  ~InlineSdl() {
+    dev.stop();
+    SDL_JoystickClose(js);
+    SDL_JoystickDetachVirtual(idx);
+    if (up) SDL_QuitSubSystem(SDL_INIT_JOYSTICK);
+  }
+};
+
 // SDL on the loop thread (sdl.io_thread false): what one cycle's SDL calls cost.
 void BM_SdlDeviceInline(benchmark::State& st) {
-  SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
-  SDL_InitSubSystem(SDL_INIT_JOYSTICK);
-  hc::SdlParams p;
-  p.io_thread = false;
-  p.require_arm = false;
-  hc::SdlDevice dev(p, hc::HapticParams{}, hc::SpeedMapParams{}, hc::YawMapParams{});
-  dev.start();
-  SDL_VirtualJoystickDesc d;
-  SDL_zero(d);
-  d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
-  d.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
-  d.naxes = 4;
-  d.nbuttons = 4;
-  const int idx = SDL_JoystickAttachVirtualEx(&d);
-  SDL_Joystick* js = SDL_JoystickOpen(idx);
+  InlineSdl sdl;
+  hc::SdlDevice& dev = sdl.dev;
+  SDL_Joystick* js = sdl.js;
   double t = 0.0;
   int i = 0;
   for (auto _ : st) {
@@ -107,30 +129,15 @@ void BM_SdlDeviceInline(benchmark::State& st) {
   st.counters["poll_mean_us"] =
       dev.timings().poll_sum_us.load() / static_cast<double>(dev.timings().polls.load());
   st.counters["poll_max_us"] = dev.timings().poll_max_us.load();
-  dev.stop();
-  SDL_JoystickClose(js);
-  SDL_JoystickDetachVirtual(idx);
-  SDL_QuitSubSystem(SDL_INIT_JOYSTICK);
 }
 BENCHMARK(BM_SdlDeviceInline)->Arg(0)->Arg(1)->ArgName("axis_moves");
 
 // The same at the loop's pace (one poll per 1 ms, 3 s): the distribution a 1 kHz loop would
 // see, without the back-to-back polling above (which measures preemption more than SDL).
 void BM_SdlPollAt1kHz(benchmark::State& st) {
-  SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
-  SDL_InitSubSystem(SDL_INIT_JOYSTICK);
-  hc::SdlParams p;
-  p.io_thread = false;
-  p.require_arm = false;
-  hc::SdlDevice dev(p, hc::HapticParams{}, hc::SpeedMapParams{}, hc::YawMapParams{});
-  dev.start();
-  SDL_VirtualJoystickDesc d;
-  SDL_zero(d);
-  d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
-  d.naxes = 4;
-  d.nbuttons = 4;
-  const int idx = SDL_JoystickAttachVirtualEx(&d);
-  SDL_Joystick* js = SDL_JoystickOpen(idx);
+  InlineSdl sdl;
+  hc::SdlDevice& dev = sdl.dev;
+  SDL_Joystick* js = sdl.js;
   std::vector<double> us;
   for (auto _ : st) {
     us.clear();
@@ -146,10 +153,6 @@ void BM_SdlPollAt1kHz(benchmark::State& st) {
   st.counters["p50_us"] = us[us.size() / 2];
   st.counters["p99_us"] = us[us.size() * 99 / 100];
   st.counters["max_us"] = us.back();
-  dev.stop();
-  SDL_JoystickClose(js);
-  SDL_JoystickDetachVirtual(idx);
-  SDL_QuitSubSystem(SDL_INIT_JOYSTICK);
 }
 BENCHMARK(BM_SdlPollAt1kHz)->Iterations(1)->Unit(benchmark::kMillisecond);
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "services/haptic_console/console_node.hpp"
+#include "services/haptic_console/devices/mono_clock.hpp"
 #include "services/haptic_console/devices/sdl_device.hpp"
 #include "services/haptic_console/devices/sim_device.hpp"
 
@@ -291,11 +292,7 @@ TEST(SdlDevice, TheDeviceThreadDeliversReadingsAndDetachment) {
   SdlDevice dev(p, HapticParams{}, SpeedMapParams{}, YawMapParams{});
   dev.start();  // SDL initialised on the device thread
   // The loop's clock must be CLOCK_MONOTONIC, as the device thread's.
-  auto mono = [] {
-    timespec ts{};
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  };
+  const auto mono = [] { return mono_now_s(); };
   auto step_until = [&](auto pred, double timeout_s) {
     const double end = mono() + timeout_s;
     DeviceOutputs o;
@@ -346,11 +343,7 @@ TEST(SdlDevice, AStalledDeviceThreadCountsAsADeviceError) {
   SdlDevice dev(p, HapticParams{}, SpeedMapParams{}, YawMapParams{});
   dev.start();
   VirtualStick vs;
-  timespec ts{};
-  auto mono = [&] {
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  };
+  const auto mono = [] { return mono_now_s(); };
   DeviceInputs in;
   bool ok = false;
   for (int i = 0; i < 2000 && !ok; ++i) {
