@@ -466,7 +466,7 @@ TEST(VisionFed, FallingBehindProcessesTheNewestFrameAndCountsTheSkipped) {
 }
 
 // The curvature state is forgotten on a new mission and on TRIAL_START, not on a
-// re-delivery of the same latched sample; a new map's tag table is used.
+// re-delivery of the same latched sample; a new map's tag table and tape width are used.
 TEST(VisionFed, NewMissionAndTrialStartResetTheCurvature) {
   Rig rig;
   const double rho_arc = u_path().tags[0].curvature_after_1_m;
@@ -511,9 +511,24 @@ TEST(VisionFed, NewMissionAndTrialStartResetTheCurvature) {
   EXPECT_EQ(o->last_tag_id, 0);
   EXPECT_EQ(o->rho_1_m, -1.0) << "the new map's table is used";
 
+  // The map's tape width replaces tape.tape_width_m: a 8 cm tape is not the 5 cm one drawn.
+  scenario::Scenario wide = u_path();
+  wide.tape_width_m = 0.08;
+  rig.feed.mission(dds::now_ns(), wide);
+  sleep_s(0.3);
+  o = rig.look(in_arc);
+  ASSERT_TRUE(o);
+  EXPECT_FALSE(o->valid) << "the map's tape width is used";
+  rig.feed.mission(dds::now_ns());
+  sleep_s(0.3);
+  o = rig.look(in_arc);
+  ASSERT_TRUE(o);
+  EXPECT_TRUE(o->valid);
+
   rig.stop();
   const std::string out = rig.node->output();
-  EXPECT_EQ(count_lines(out, "mission/path 'u_path'"), 2u) << "the first map and the changed one";
+  EXPECT_EQ(count_lines(out, "mission/path 'u_path'"), 4u) << "the first map and the three changed ones";
+  EXPECT_EQ(count_lines(out, "tape width 0.08 m; pipeline reset"), 1u);
   EXPECT_EQ(count_lines(out, "trial 1 start: pipeline reset"), 1u);
 }
 
