@@ -13,6 +13,7 @@ experiment:
 services:
   control_config: ""  # any text; control config the study uses (empty: deploy/config/control.yaml, what the live service reads)
   vehicle_io_config: ""  # any text; vehicle_io config the study uses (empty: deploy/config/vehicle_io.yaml)
+  haptic_console_config: ""  # any text; haptic_console config the study uses: stick, haptics, maps, operator base (empty: deploy/config/haptic_console.yaml)
 metrics:
   min_episode_s: 0.3  # [0, 10] s; shortest path-lost episode counted (vision invalid outside a gap)
 live:

@@ -7,6 +7,7 @@
 
 #include "common/dds/typed.hpp"
 #include "services/control/control_node.hpp"
+#include "services/haptic_console/console_node.hpp"
 #include "services/haptic_console/core/population.hpp"
 #include "services/vehicle_io/vehicle_io_node.hpp"
 #include "services/trial/trial_io.hpp"
@@ -34,6 +35,8 @@ void describe(config::Binder& b, Config& c) {
          "control config the study uses (empty: deploy/config/control.yaml, what the live service reads)");
   b.text("services.vehicle_io_config", c.vehicle_io_config,
          "vehicle_io config the study uses (empty: deploy/config/vehicle_io.yaml)");
+  b.text("services.haptic_console_config", c.haptic_console_config,
+         "haptic_console config the study uses: stick, haptics, maps, operator base (empty: deploy/config/haptic_console.yaml)");
   b.num("metrics.min_episode_s", c.lockstep.metrics.min_episode_s, 0.0, 10.0, "s",
         "shortest path-lost episode counted (vision invalid outside a gap)");
   b.num("live.time_limit_s", c.live_time_limit_s, 1.0, 3600.0, "s", "a live trial not at the goal by then is aborted");
@@ -110,6 +113,19 @@ LockstepConfig lockstep_config(const Config& cfg) {
   lc.camera.rate_hz = vc.rates.camera_hz;
   lc.camera.jpeg_quality = sp.jpeg_quality;
   lc.camera.noise_seed = sp.noise_seed;
+  // haptic_console (sim device): the stick, the haptic controller and the maps.
+  const auto hc_cfg = config::load<haptic_console::Config>(service_config(cfg.haptic_console_config, "haptic_console"),
+                                                           {}, &haptic_console::describe);
+  haptic_console::validate(hc_cfg);
+  lc.console = hc_cfg.console;
+  // The console's yaw map must be control's h, or the operator would aim the stick at a
+  // different yaw rate than the vehicle then turns with.
+  const auto& y = lc.console.yaw;
+  const auto& c = lc.control;
+  if (y.omega_max_rad_s != c.omega_max_rad_s || y.phi_max_rad != c.phi_max_rad ||
+      y.phi_deadband_rad != c.phi_deadband_rad || y.rounding_frac != c.stick_rounding)
+    throw config::ConfigError("haptic_console yaw.* and control stick.*/limits.omega_max_rad_s describe different "
+                              "stick maps; they must be the same h");
   return lc;
 }
 
@@ -123,7 +139,9 @@ int run_experiment(runtime::Context& ctx, const Config& cfg_in, const Options& o
   const scenario::Scenario sc = scenario::load_scenario(file);
   const auto seed = static_cast<std::uint64_t>(cfg.seed);
   const auto schedule = crossover_schedule(cfg.participants, seed);
-  const auto population = haptic_console::draw_population({}, seed, static_cast<std::size_t>(cfg.participants));
+  const auto hc_cfg = config::load<haptic_console::Config>(service_config(cfg.haptic_console_config, "haptic_console"),
+                                                           {}, &haptic_console::describe);
+  const auto population = haptic_console::draw_population({}, seed, static_cast<std::size_t>(cfg.participants), hc_cfg.op);
   std::unique_ptr<vehicle_io::SurfaceRenderer> renderer;
   if (cfg.lockstep.vision_in_loop)
     renderer = std::make_unique<vehicle_io::SurfaceRenderer>(sc, cfg.lockstep.camera.model, cfg.lockstep.render);

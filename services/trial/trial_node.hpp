@@ -23,6 +23,7 @@ struct Config {
   LockstepConfig lockstep{};
   std::string control_config;     ///< empty: deploy/config/control.yaml
   std::string vehicle_io_config;  ///< empty: deploy/config/vehicle_io.yaml
+  std::string haptic_console_config;  ///< empty: deploy/config/haptic_console.yaml
   // live
   double live_time_limit_s{120.0};
   double live_settle_s{1.0};
