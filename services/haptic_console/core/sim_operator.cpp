@@ -79,7 +79,8 @@ SimOperator::SimOperator(const OperatorParams& p, OperatorWorld world, const Yaw
       judge_rng_(derive_seed(p.noise_seed, 1)),
       arm_(p.arm),
       // The longest delay asked for is the reaction delay plus the glance's extra.
-      line_(p.reaction_delay_s + p.glance_extra_delay_s + 0.5) {
+      line_(p.reaction_delay_s + p.glance_extra_delay_s + 0.5,
+            static_cast<std::size_t>((p.reaction_delay_s + p.glance_extra_delay_s + 0.5) * p.perception_rate_hz) + 4) {
   validate(p);
   require(!world_.path.empty(), kWhere, "the path is empty");
   for (const Gap& g : world_.gaps) {
@@ -290,8 +291,9 @@ OperatorOutputs SimOperator::step(double dt_s, const OperatorInputs& in) {
   const double max_dd = p_.delay_rate_max * dt_s;
   delay_s_ += std::clamp(delay_target - delay_s_, -max_dd, max_dd);
 
-  const std::optional<Percept> delayed = line_.at(t - delay_s_);
-  const Percept seen = delayed.value_or(Percept{});
+  static const Percept kNothingSeen{};
+  const Percept* delayed = line_.at(t - delay_s_);
+  const Percept& seen = delayed != nullptr ? *delayed : kNothingSeen;
   update_glance(t, dt_s, seen);
   const bool glancing = glance_target_ >= 0;
   attention_ += lowpass_gain(dt_s, p_.attention_tc_s) * ((glancing ? p_.glance_attention : 1.0) - attention_);

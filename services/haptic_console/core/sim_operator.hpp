@@ -22,6 +22,7 @@
 // thread-safe (one owner, the 1 kHz loop).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -236,7 +237,18 @@ class SimOperator {
     bool in_gap{false};
     bool at_end{false};
     double speed_m_s{0.0};
-    std::vector<std::size_t> targets_in_view;
+    /// Targets whose whole disc is in view (the first kMaxInView of them): a fixed list,
+    /// so that percepts are copied into the delay line without allocating.
+    static constexpr std::size_t kMaxInView = 16;
+    struct InView {
+      std::array<std::size_t, kMaxInView> ids{};
+      std::size_t n{0};
+      void push_back(std::size_t i) {
+        if (n < kMaxInView) ids[n++] = i;
+      }
+      const std::size_t* begin() const { return ids.data(); }
+      const std::size_t* end() const { return ids.data() + n; }
+    } targets_in_view;
   };
 
   Percept perceive(const OperatorInputs& in);
