@@ -46,8 +46,8 @@ int64_t as_integer(const YAML::Node& n, const std::string& where) {
   }
 }
 
-void flatten(const YAML::Node& n, const std::string& prefix, std::vector<std::pair<std::string, YAML::Node>>& out,
-             const std::string& source) {
+void flatten(const YAML::Node& n, const std::string& prefix,
+             std::vector<std::pair<std::string, YAML::Node>>& out, const std::string& source) {
   if (n.IsMap()) {
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string k = it->first.as<std::string>();
@@ -85,21 +85,22 @@ void Binder::num(const std::string& key, double& field, double min, double max, 
          const std::string w = where_of(where, key);
          const double v = as_number(n, w);
          if (!std::isfinite(v) || v < min || v > max)
-           throw ConfigError(w + ": " + fmt_num(v) + " is out of range [" + fmt_num(min) + ", " + fmt_num(max) + "]");
+           throw ConfigError(w + ": " + fmt_num(v) + " is out of range [" + fmt_num(min) + ", " +
+                             fmt_num(max) + "]");
          *f = v;
        }});
 }
 
-void Binder::integer(const std::string& key, int64_t& field, int64_t min, int64_t max, const std::string& unit,
-                     const std::string& doc) {
+void Binder::integer(const std::string& key, int64_t& field, int64_t min, int64_t max,
+                     const std::string& unit, const std::string& doc) {
   int64_t* f = &field;
-  add({key, "integer", "[" + std::to_string(min) + ", " + std::to_string(max) + "]", unit, doc, std::to_string(field),
-       [f, min, max, key](const YAML::Node& n, const std::string& where) {
+  add({key, "integer", "[" + std::to_string(min) + ", " + std::to_string(max) + "]", unit, doc,
+       std::to_string(field), [f, min, max, key](const YAML::Node& n, const std::string& where) {
          const std::string w = where_of(where, key);
          const int64_t v = as_integer(n, w);
          if (v < min || v > max)
-           throw ConfigError(w + ": " + std::to_string(v) + " is out of range [" + std::to_string(min) + ", " +
-                             std::to_string(max) + "]");
+           throw ConfigError(w + ": " + std::to_string(v) + " is out of range [" + std::to_string(min) +
+                             ", " + std::to_string(max) + "]");
          *f = v;
        }});
 }
@@ -107,13 +108,13 @@ void Binder::integer(const std::string& key, int64_t& field, int64_t min, int64_
 void Binder::integer(const std::string& key, int& field, int min, int max, const std::string& unit,
                      const std::string& doc) {
   int* f = &field;
-  add({key, "integer", "[" + std::to_string(min) + ", " + std::to_string(max) + "]", unit, doc, std::to_string(field),
-       [f, min, max, key](const YAML::Node& n, const std::string& where) {
+  add({key, "integer", "[" + std::to_string(min) + ", " + std::to_string(max) + "]", unit, doc,
+       std::to_string(field), [f, min, max, key](const YAML::Node& n, const std::string& where) {
          const std::string w = where_of(where, key);
          const int64_t v = as_integer(n, w);
          if (v < min || v > max)
-           throw ConfigError(w + ": " + std::to_string(v) + " is out of range [" + std::to_string(min) + ", " +
-                             std::to_string(max) + "]");
+           throw ConfigError(w + ": " + std::to_string(v) + " is out of range [" + std::to_string(min) +
+                             ", " + std::to_string(max) + "]");
          *f = static_cast<int>(v);
        }});
 }
@@ -225,7 +226,8 @@ std::string markdown_table(const Binder& b) {
   std::ostringstream os;
   os << "| key | default | range | unit | meaning |\n|---|---|---|---|---|\n";
   for (const Entry& e : b.entries()) {
-    os << "| `" << e.key << "` | " << e.default_text << " | " << e.range << " | " << e.unit << " | " << e.doc << " |\n";
+    os << "| `" << e.key << "` | " << e.default_text << " | " << e.range << " | " << e.unit << " | " << e.doc
+       << " |\n";
   }
   return os.str();
 }

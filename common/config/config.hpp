@@ -28,11 +28,11 @@ class ConfigError : public std::runtime_error {
 
 /// One described key. Public so that tools can list and document keys.
 struct Entry {
-  std::string key;      ///< dotted path, e.g. "gains.k2"
-  std::string type;     ///< "number", "integer", "boolean", "string"
-  std::string range;    ///< human-readable range, e.g. "[0, 100]" or "one of: a, b"
-  std::string unit;     ///< unit, "1" when dimensionless, "" for strings and flags
-  std::string doc;      ///< meaning
+  std::string key;           ///< dotted path, e.g. "gains.k2"
+  std::string type;          ///< "number", "integer", "boolean", "string"
+  std::string range;         ///< human-readable range, e.g. "[0, 100]" or "one of: a, b"
+  std::string unit;          ///< unit, "1" when dimensionless, "" for strings and flags
+  std::string doc;           ///< meaning
   std::string default_text;  ///< the value before loading, as YAML
   std::function<void(const YAML::Node&, const std::string& where)> apply;
 };
@@ -44,7 +44,8 @@ class Binder {
            const std::string& doc);
   void integer(const std::string& key, int64_t& field, int64_t min, int64_t max, const std::string& unit,
                const std::string& doc);
-  void integer(const std::string& key, int& field, int min, int max, const std::string& unit, const std::string& doc);
+  void integer(const std::string& key, int& field, int min, int max, const std::string& unit,
+               const std::string& doc);
   void flag(const std::string& key, bool& field, const std::string& doc);
   /// A string; when `allowed` is not empty the value must be one of them.
   void text(const std::string& key, std::string& field, const std::string& doc,

@@ -57,7 +57,8 @@ void cells_of(const F& f, std::vector<std::string>& out) {
 template <class F>
 void parse_cells(const std::vector<std::string>& cells, std::size_t& i, F& f, const std::string& where) {
   if constexpr (Reflected<F>) {
-    msgs::Reflect<F>::fields(f, [&](const char* name, auto& x) { parse_cells(cells, i, x, where + "." + name); });
+    msgs::Reflect<F>::fields(
+        f, [&](const char* name, auto& x) { parse_cells(cells, i, x, where + "." + name); });
   } else {
     if (i >= cells.size()) throw JsonError(where + ": missing column");
     const std::string& c = cells[i++];
@@ -71,7 +72,8 @@ void parse_cells(const std::vector<std::string>& cells, std::size_t& i, F& f, co
       } else {
         double v = 0;
         const auto r = std::from_chars(c.data(), c.data() + c.size(), v);
-        if (r.ec != std::errc() || r.ptr != c.data() + c.size()) throw JsonError(where + ": '" + c + "' is not a number");
+        if (r.ec != std::errc() || r.ptr != c.data() + c.size())
+          throw JsonError(where + ": '" + c + "' is not a number");
         j = v;
       }
     } else if constexpr (std::is_integral_v<F> && !std::is_enum_v<F>) {

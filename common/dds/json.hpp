@@ -17,9 +17,13 @@
 namespace cohelm::dds {
 
 template <class T>
-concept Reflected = requires { msgs::Reflect<T>::type_name; };
+concept Reflected = requires {
+  msgs::Reflect<T>::type_name;
+};
 template <class E>
-concept ReflectedEnum = std::is_enum_v<E> && requires { msgs::EnumInfo<E>::names; };
+concept ReflectedEnum = std::is_enum_v<E> && requires {
+  msgs::EnumInfo<E>::names;
+};
 template <class S>
 concept DdsSequence = requires(S s) {
   s._buffer;
@@ -45,7 +49,8 @@ nlohmann::ordered_json field_to_json(const F& f) {
   } else if constexpr (ReflectedEnum<F>) {
     const auto& names = msgs::EnumInfo<F>::names;
     const auto i = static_cast<std::size_t>(f);
-    return i < names.size() ? nlohmann::ordered_json(std::string(names[i])) : nlohmann::ordered_json(static_cast<int64_t>(f));
+    return i < names.size() ? nlohmann::ordered_json(std::string(names[i]))
+                            : nlohmann::ordered_json(static_cast<int64_t>(f));
   } else if constexpr (std::is_arithmetic_v<F>) {
     if constexpr (std::is_floating_point_v<F>) {
       // JSON has no NaN or infinity; keep them visible as strings rather than null.
@@ -80,8 +85,9 @@ void object_from_json(const nlohmann::ordered_json& j, T& v, const std::string& 
     for (auto it = j.begin(); it != j.end(); ++it) {
       bool found = false;
       msgs::Reflect<T>::fields(v, [&](const char* name, auto&) { found = found || it.key() == name; });
-      if (!found) throw JsonError((where.empty() ? "" : where + ".") + it.key() + ": no such field in " +
-                                  std::string(msgs::Reflect<T>::type_name));
+      if (!found)
+        throw JsonError((where.empty() ? "" : where + ".") + it.key() + ": no such field in " +
+                        std::string(msgs::Reflect<T>::type_name));
     }
   }
 }
@@ -103,7 +109,8 @@ void field_from_json(const nlohmann::ordered_json& j, F& f, const std::string& w
       }
       throw JsonError(where + ": '" + s + "' is not a value of " + std::string(msgs::EnumInfo<F>::type_name));
     }
-    if (j.is_number_integer() && j.get<int64_t>() >= 0 && static_cast<std::size_t>(j.get<int64_t>()) < names.size()) {
+    if (j.is_number_integer() && j.get<int64_t>() >= 0 &&
+        static_cast<std::size_t>(j.get<int64_t>()) < names.size()) {
       f = static_cast<F>(j.get<int64_t>());
       return;
     }
@@ -113,8 +120,9 @@ void field_from_json(const nlohmann::ordered_json& j, F& f, const std::string& w
       f = j.get<F>();
     } else if (j.is_string() && (j == "nan" || j == "inf" || j == "-inf")) {
       const std::string s = j.get<std::string>();
-      f = s == "nan" ? std::numeric_limits<F>::quiet_NaN()
-                     : (s == "inf" ? std::numeric_limits<F>::infinity() : -std::numeric_limits<F>::infinity());
+      f = s == "nan"
+              ? std::numeric_limits<F>::quiet_NaN()
+              : (s == "inf" ? std::numeric_limits<F>::infinity() : -std::numeric_limits<F>::infinity());
     } else {
       throw JsonError(where + ": expected a number");
     }
@@ -137,7 +145,8 @@ void field_from_json(const nlohmann::ordered_json& j, F& f, const std::string& w
   } else if constexpr (std::is_array_v<F> && std::is_same_v<std::remove_extent_t<F>, char>) {
     if (!j.is_string()) throw JsonError(where + ": expected a string");
     const std::string s = j.get<std::string>();
-    if (s.size() >= std::extent_v<F>) throw JsonError(where + ": string longer than " + std::to_string(std::extent_v<F> - 1));
+    if (s.size() >= std::extent_v<F>)
+      throw JsonError(where + ": string longer than " + std::to_string(std::extent_v<F> - 1));
     std::memset(f, 0, std::extent_v<F>);
     std::memcpy(f, s.data(), s.size());
   } else if constexpr (DdsSequence<F>) {
@@ -153,7 +162,8 @@ void field_from_json(const nlohmann::ordered_json& j, F& f, const std::string& w
       f._release = true;
       f._maximum = n;
       f._length = n;
-      for (uint32_t i = 0; i < n; ++i) field_from_json(j[i], f._buffer[i], where + "[" + std::to_string(i) + "]");
+      for (uint32_t i = 0; i < n; ++i)
+        field_from_json(j[i], f._buffer[i], where + "[" + std::to_string(i) + "]");
     }
   } else {
     object_from_json(j, f, where);

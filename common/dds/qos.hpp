@@ -21,8 +21,8 @@ std::string_view profile_name(Profile p);
 
 /// Timeouts of the profiles; every service reads them from its config's `dds` section.
 struct QosConfig {
-  double command_deadline_s{0.1};   ///< default 0.1, range [0.005, 10], s
-  double command_lease_s{0.5};      ///< default 0.5, range [0.05, 30], s
+  double command_deadline_s{0.1};        ///< default 0.1, range [0.005, 10], s
+  double command_lease_s{0.5};           ///< default 0.5, range [0.05, 30], s
   double reliable_max_blocking_s{0.05};  ///< write() blocking limit for reliable writers, [0.001, 1], s
 };
 

@@ -55,8 +55,9 @@ class Topic {
  public:
   Topic(const Participant& pp, const std::string& name)
       : name_(name),
-        e_(check(dds_create_topic(pp.handle(), msgs::Reflect<T>::descriptor(), name.c_str(), nullptr, nullptr),
-                 "dds_create_topic")) {}
+        e_(check(
+            dds_create_topic(pp.handle(), msgs::Reflect<T>::descriptor(), name.c_str(), nullptr, nullptr),
+            "dds_create_topic")) {}
   dds_entity_t handle() const { return e_.handle(); }
   const std::string& name() const { return name_; }
 
@@ -67,8 +68,8 @@ class Topic {
 
 /// Counts of the status events a writer can see (each call returns the change since the last).
 struct WriterEvents {
-  int32_t matched_current{0};        ///< readers matched now
-  int32_t matched_change{0};         ///< change in matched readers since last poll
+  int32_t matched_current{0};  ///< readers matched now
+  int32_t matched_change{0};   ///< change in matched readers since last poll
   uint32_t deadline_missed_change{0};
   uint32_t liveliness_lost_change{0};
 };
@@ -79,10 +80,12 @@ class Writer {
   Writer(const Participant& pp, const std::string& topic, Profile profile, const QosConfig& cfg)
       : topic_(pp, topic) {
     Qos q = make_qos(profile, cfg);
-    e_ = Entity(check(dds_create_writer(pp.handle(), topic_.handle(), q.get(), nullptr), "dds_create_writer"));
-    check(dds_set_status_mask(e_.handle(), DDS_PUBLICATION_MATCHED_STATUS | DDS_OFFERED_DEADLINE_MISSED_STATUS |
-                                               DDS_LIVELINESS_LOST_STATUS),
-          "dds_set_status_mask");
+    e_ =
+        Entity(check(dds_create_writer(pp.handle(), topic_.handle(), q.get(), nullptr), "dds_create_writer"));
+    check(
+        dds_set_status_mask(e_.handle(), DDS_PUBLICATION_MATCHED_STATUS | DDS_OFFERED_DEADLINE_MISSED_STATUS |
+                                             DDS_LIVELINESS_LOST_STATUS),
+        "dds_set_status_mask");
   }
 
   /// Publishes one sample; false (and the error counted, last rc kept) on failure. Never throws.
@@ -104,9 +107,11 @@ class Writer {
       ev.matched_change = pm.current_count_change;
     }
     dds_offered_deadline_missed_status_t dm{};
-    if (ok(dds_get_offered_deadline_missed_status(e_.handle(), &dm))) ev.deadline_missed_change = static_cast<uint32_t>(dm.total_count_change);
+    if (ok(dds_get_offered_deadline_missed_status(e_.handle(), &dm)))
+      ev.deadline_missed_change = static_cast<uint32_t>(dm.total_count_change);
     dds_liveliness_lost_status_t ll{};
-    if (ok(dds_get_liveliness_lost_status(e_.handle(), &ll))) ev.liveliness_lost_change = static_cast<uint32_t>(ll.total_count_change);
+    if (ok(dds_get_liveliness_lost_status(e_.handle(), &ll)))
+      ev.liveliness_lost_change = static_cast<uint32_t>(ll.total_count_change);
     return ev;
   }
 
@@ -131,12 +136,12 @@ class Writer {
 
 /// Counts of the status events a reader can see (each poll returns the change since the last).
 struct ReaderEvents {
-  int32_t matched_current{0};          ///< writers matched now
+  int32_t matched_current{0};  ///< writers matched now
   int32_t matched_change{0};
   uint32_t deadline_missed_change{0};  ///< deadlines missed since the last poll
   int32_t alive_count{0};              ///< writers alive now
   int32_t alive_change{0};
-  int32_t not_alive_count{0};          ///< matched writers whose lease expired
+  int32_t not_alive_count{0};  ///< matched writers whose lease expired
   int32_t not_alive_change{0};
   uint32_t sample_lost_change{0};
 };
@@ -149,8 +154,10 @@ class Reader {
          bool listener_qos = false, int32_t depth = 1)
       : topic_(pp, topic) {
     Qos q = listener_qos ? make_listener_qos(profile, cfg, depth) : make_qos(profile, cfg);
-    e_ = Entity(check(dds_create_reader(pp.handle(), topic_.handle(), q.get(), nullptr), "dds_create_reader"));
-    check(dds_set_status_mask(e_.handle(), DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_REQUESTED_DEADLINE_MISSED_STATUS |
+    e_ =
+        Entity(check(dds_create_reader(pp.handle(), topic_.handle(), q.get(), nullptr), "dds_create_reader"));
+    check(dds_set_status_mask(e_.handle(), DDS_SUBSCRIPTION_MATCHED_STATUS |
+                                               DDS_REQUESTED_DEADLINE_MISSED_STATUS |
                                                DDS_LIVELINESS_CHANGED_STATUS | DDS_SAMPLE_LOST_STATUS |
                                                DDS_DATA_AVAILABLE_STATUS),
           "dds_set_status_mask");
@@ -229,7 +236,8 @@ class Reader {
       ev.not_alive_change = lc.not_alive_count_change;
     }
     dds_sample_lost_status_t sl{};
-    if (ok(dds_get_sample_lost_status(e_.handle(), &sl))) ev.sample_lost_change = static_cast<uint32_t>(sl.total_count_change);
+    if (ok(dds_get_sample_lost_status(e_.handle(), &sl)))
+      ev.sample_lost_change = static_cast<uint32_t>(sl.total_count_change);
     return ev;
   }
 

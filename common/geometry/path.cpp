@@ -179,7 +179,8 @@ std::vector<double> line_crossings(const Path& path, Vec2 p, Vec2 dir) {
   }
   std::sort(out.begin(), out.end());
   // A crossing exactly at a joint is reported by both segments.
-  out.erase(std::unique(out.begin(), out.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }), out.end());
+  out.erase(std::unique(out.begin(), out.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }),
+            out.end());
   return out;
 }
 
@@ -206,7 +207,8 @@ PathError path_error(const Path& path, const Pose2& q, std::optional<double> s_h
   }
   if (best_s) {
     const Pose2 ref = path.pose_at(*best_s);
-    pe.proj = {*best_s, ref, path.curvature_at(*best_s), norm(ref.position() - q.position()), path.segment_at(*best_s)};
+    pe.proj = {*best_s, ref, path.curvature_at(*best_s), norm(ref.position() - q.position()),
+               path.segment_at(*best_s)};
     pe.lateral = true;
   } else {
     pe.proj = path.project(q.position(), s_hint);

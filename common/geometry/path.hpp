@@ -22,9 +22,9 @@ struct SegmentSpec {
 
 /// A segment with its start pose resolved along the chain.
 struct Segment {
-  Pose2 start;            ///< start point and heading
-  double s0_m{0.0};       ///< arc length at the start
-  double length_m{0.0};   ///< arc length, m
+  Pose2 start;           ///< start point and heading
+  double s0_m{0.0};      ///< arc length at the start
+  double length_m{0.0};  ///< arc length, m
   double curvature_1_m{0.0};
 
   /// Pose on the segment at local arc length t in [0, length].
@@ -33,11 +33,11 @@ struct Segment {
 
 /// Result of projecting a point onto the path.
 struct Projection {
-  double s_m{0.0};             ///< arc length of the closest point
-  Pose2 ref;                   ///< the closest point with the path heading there
-  double curvature_1_m{0.0};   ///< curvature at the closest point
-  double distance_m{0.0};      ///< |point - closest point|
-  std::size_t segment{0};      ///< index of the segment holding the closest point
+  double s_m{0.0};            ///< arc length of the closest point
+  Pose2 ref;                  ///< the closest point with the path heading there
+  double curvature_1_m{0.0};  ///< curvature at the closest point
+  double distance_m{0.0};     ///< |point - closest point|
+  std::size_t segment{0};     ///< index of the segment holding the closest point
 };
 
 class Path {

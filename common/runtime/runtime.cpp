@@ -85,7 +85,8 @@ namespace detail {
 
 int run_common(int argc, char** argv, const std::string& name, const ExtraOptions& extra,
                const std::function<config::Binder*(void)>& binder_for_print,
-               const std::function<void(const CommonOptions&)>& load, const std::function<int(Context&)>& body) {
+               const std::function<void(const CommonOptions&)>& load,
+               const std::function<int(Context&)>& body) {
   CLI::App app{"cohelm " + name};
   CommonOptions o;
   app.add_option("--config", o.config_path, "YAML config file (default: deploy/config/" + name + ".yaml)");
@@ -93,7 +94,8 @@ int run_common(int argc, char** argv, const std::string& name, const ExtraOption
   app.add_option("--domain", o.domain, "DDS domain id (default: $COHELM_DOMAIN, else Cyclone's default)");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
-  app.add_flag("--print-config", o.print_config, "print every config key with default, range and unit, then exit");
+  app.add_flag("--print-config", o.print_config,
+               "print every config key with default, range and unit, then exit");
   if (extra) extra(app);
   try {
     app.parse(argc, argv);

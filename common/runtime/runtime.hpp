@@ -54,10 +54,10 @@ class Context {
 /// Cycle-time statistics of a loop: work time per cycle and lateness of wake-ups.
 struct CycleStats {
   uint64_t cycles{0};
-  uint64_t overruns{0};        ///< cycles whose work took longer than the period
-  double work_max_ms{0.0};     ///< longest work time since the last reset_window()
-  double work_mean_ms{0.0};    ///< mean work time since start
-  double late_max_ms{0.0};     ///< largest wake-up lateness since the last reset_window()
+  uint64_t overruns{0};      ///< cycles whose work took longer than the period
+  double work_max_ms{0.0};   ///< longest work time since the last reset_window()
+  double work_mean_ms{0.0};  ///< mean work time since start
+  double late_max_ms{0.0};   ///< largest wake-up lateness since the last reset_window()
   void reset_window() { work_max_ms = late_max_ms = 0.0; }
 };
 

@@ -10,10 +10,13 @@ int main(int argc, char** argv) {
       },
       [&](CLI::App& app) {
         app.add_option("--out", o.out, "recording folder (default: <output_dir>/<UTC stamp>)");
-        app.add_option("--meta-config", o.meta_configs, "NAME=PATH of a service config to store in meta.json");
-        app.add_option("--meta", o.meta, "KEY=VALUE annotation stored in meta.json (seed, participant, mode, ...)");
+        app.add_option("--meta-config", o.meta_configs,
+                       "NAME=PATH of a service config to store in meta.json");
+        app.add_option("--meta", o.meta,
+                       "KEY=VALUE annotation stored in meta.json (seed, participant, mode, ...)");
         app.add_option("--replay", o.replay, "publish the recording in DIR instead of recording");
-        app.add_option("--rate-factor", o.rate_factor, "replay speed, 1 = as recorded")->check(CLI::Range(0.01, 100.0));
+        app.add_option("--rate-factor", o.rate_factor, "replay speed, 1 = as recorded")
+            ->check(CLI::Range(0.01, 100.0));
         app.add_option("--topics", o.replay_topics, "replay only these topics")->delimiter(',');
       });
 }

@@ -73,14 +73,18 @@ class TopicLog final : public LogBase {
  public:
   TopicLog(const dds::Participant& pp, const std::string& topic, dds::Profile prof, const Config& cfg,
            const fs::path& dir)
-      : reader_(pp, topic, prof, cfg.qos, true, kReaderDepth), topic_(topic), dir_(dir), every_n_(cfg.camera_every_n) {
+      : reader_(pp, topic, prof, cfg.qos, true, kReaderDepth),
+        topic_(topic),
+        dir_(dir),
+        every_n_(cfg.camera_every_n) {
     file_ = std::fopen((dir / csv_name(topic)).c_str(), "w");
     if (file_ == nullptr) throw std::runtime_error("cannot write " + (dir / csv_name(topic)).string());
     header_ = dds::csv::header<T>();
     std::string line = "recv_ns";
     for (const auto& h : header_) line += "," + h;
     if constexpr (std::is_same_v<T, Cam>) {
-      data_col_ = static_cast<std::size_t>(std::find(header_.begin(), header_.end(), "data") - header_.begin());
+      data_col_ =
+          static_cast<std::size_t>(std::find(header_.begin(), header_.end(), "data") - header_.begin());
       fs::create_directories(dir / "camera_image");
     }
     std::fprintf(file_, "%s\n", line.c_str());
@@ -193,7 +197,8 @@ nlohmann::ordered_json base_meta(const Config& cfg, const Options& o) {
 }  // namespace
 
 int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
-  const fs::path dir = o.out.empty() ? fs::path(cfg.output_dir) / stamp_dir_name(dds::now_ns() / 1000000000LL) : fs::path(o.out);
+  const fs::path dir = o.out.empty() ? fs::path(cfg.output_dir) / stamp_dir_name(dds::now_ns() / 1000000000LL)
+                                     : fs::path(o.out);
   fs::create_directories(dir);
   nlohmann::ordered_json meta = base_meta(cfg, o);
   std::vector<std::unique_ptr<LogBase>> logs;
@@ -215,7 +220,8 @@ int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
   FlushClock flush(cfg.flush_period_s);
   while (!ctx.stopping()) {
     // Wake at least twice per flush period so that flushing does not wait for data.
-    ws.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(cfg.flush_period_s / 2)));
+    ws.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(cfg.flush_period_s / 2)));
     for (auto& l : logs) l->drain();
     if (flush.due(runtime::mono_s())) {
       for (auto& l : logs) l->flush(cfg.fsync);
@@ -230,7 +236,8 @@ int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
   for (auto& l : logs) {
     counts[l->topic()] = l->count();
     errors += l->errors();
-    if (l->topic() == dds::topics::configured(cfg.topics, dds::topics::kMissionPath) && !l->last_json().is_null())
+    if (l->topic() == dds::topics::configured(cfg.topics, dds::topics::kMissionPath) &&
+        !l->last_json().is_null())
       meta["scenario"] = l->last_json();
   }
   meta["stopped_unix_ns"] = dds::now_ns();
@@ -288,10 +295,12 @@ class Stream final : public StreamBase {
     dds::csv::split(line, header);
     const std::vector<std::string> expect = dds::csv::header<T>();
     if (header.size() != expect.size() + 1 || !std::equal(expect.begin(), expect.end(), header.begin() + 1))
-      throw std::runtime_error(csv_path.string() + ": columns do not match " + std::string(msgs::Reflect<T>::type_name));
+      throw std::runtime_error(csv_path.string() + ": columns do not match " +
+                               std::string(msgs::Reflect<T>::type_name));
     std::size_t data_col = 0;
     if constexpr (std::is_same_v<T, Cam>)
-      data_col = static_cast<std::size_t>(std::find(expect.begin(), expect.end(), "data") - expect.begin()) + 1;
+      data_col =
+          static_cast<std::size_t>(std::find(expect.begin(), expect.end(), "data") - expect.begin()) + 1;
     std::vector<std::string> cells;
     std::size_t lineno = 1;
     while (std::getline(f, line)) {
@@ -344,13 +353,15 @@ class Stream final : public StreamBase {
 };
 
 template <class T>
-std::unique_ptr<StreamBase> make_stream(const dds::Participant& pp, const std::string& topic, dds::Profile prof,
-                                        const Config& cfg, const fs::path& csv, const fs::path& dir) {
+std::unique_ptr<StreamBase> make_stream(const dds::Participant& pp, const std::string& topic,
+                                        dds::Profile prof, const Config& cfg, const fs::path& csv,
+                                        const fs::path& dir) {
   return std::make_unique<Stream<T>>(pp, topic, prof, cfg, csv, dir);
 }
 
-using StreamFactory = std::unique_ptr<StreamBase> (*)(const dds::Participant&, const std::string&, dds::Profile,
-                                                      const Config&, const fs::path&, const fs::path&);
+using StreamFactory = std::unique_ptr<StreamBase> (*)(const dds::Participant&, const std::string&,
+                                                      dds::Profile, const Config&, const fs::path&,
+                                                      const fs::path&);
 StreamFactory stream_factory(std::string_view type_name) {
 #define COHELM_STREAM_FACTORY(T) \
   if (msgs::Reflect<T>::type_name == type_name) return &make_stream<T>;
@@ -374,14 +385,16 @@ int run_replay(runtime::Context& ctx, const Config& cfg, const Options& o) {
       continue;
     const fs::path csv = dir / csv_name(topic);
     if (!fs::exists(csv)) continue;
-    streams.push_back(stream_factory(all[i].type_name)(ctx.participant(), topic, all[i].profile, cfg, csv, dir));
+    streams.push_back(
+        stream_factory(all[i].type_name)(ctx.participant(), topic, all[i].profile, cfg, csv, dir));
     ctx.log().info("replay {}: {} samples", topic, streams.back()->size());
   }
   if (streams.empty()) throw config::ConfigError("--replay " + o.replay + ": no recorded topic to replay");
   std::vector<Event> events;
   for (std::size_t s = 0; s < streams.size(); ++s)
     for (std::size_t i = 0; i < streams[s]->size(); ++i) events.push_back({streams[s]->recv_ns(i), s, i});
-  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.recv_ns < b.recv_ns; });
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.recv_ns < b.recv_ns; });
   ctx.ready();
   // Let readers discover the writers before the first sample.
   std::this_thread::sleep_for(std::chrono::milliseconds(500));

@@ -24,11 +24,11 @@ void describe(config::Binder& b, Config& c);
 
 /// Command-line options beyond the common ones.
 struct Options {
-  std::string out;                       ///< --out DIR (default output_dir/<stamp>)
-  std::vector<std::string> meta_configs; ///< --meta-config NAME=PATH: a service's config file to store
-  std::vector<std::string> meta;         ///< --meta KEY=VALUE: free annotations (seed, participant, mode)
-  std::string replay;                    ///< --replay DIR: publish a recording instead
-  double rate_factor{1.0};               ///< replay speed
+  std::string out;                         ///< --out DIR (default output_dir/<stamp>)
+  std::vector<std::string> meta_configs;   ///< --meta-config NAME=PATH: a service's config file to store
+  std::vector<std::string> meta;           ///< --meta KEY=VALUE: free annotations (seed, participant, mode)
+  std::string replay;                      ///< --replay DIR: publish a recording instead
+  double rate_factor{1.0};                 ///< replay speed
   std::vector<std::string> replay_topics;  ///< only these topics (default: all recorded)
 };
 

@@ -15,10 +15,13 @@ int main(int argc, char** argv) {
         app.add_option("command", o.command, "experiment (lockstep batch study) or live (trials over DDS)")
             ->check(CLI::IsMember({"experiment", "live"}));
         app.add_option("--out", o.out, "run folder (default runs/<UTC stamp>)");
-        app.add_option("--modes", o.modes, "live: trials to run in order, e.g. MC,CC")->delimiter(',')
+        app.add_option("--modes", o.modes, "live: trials to run in order, e.g. MC,CC")
+            ->delimiter(',')
             ->check(CLI::IsMember({"MC", "CC"}));
-        app.add_option("--participant", o.participant, "live: simulated participant (1-based)")->check(CLI::Range(1, 1000));
-        app.add_option("--participants", o.participants, "experiment: number of participants")->check(CLI::Range(1, 1000));
+        app.add_option("--participant", o.participant, "live: simulated participant (1-based)")
+            ->check(CLI::Range(1, 1000));
+        app.add_option("--participants", o.participants, "experiment: number of participants")
+            ->check(CLI::Range(1, 1000));
         app.add_option("--seed", o.seed, "master seed");
         app.add_option("--scenario", o.scenario, "scenario name or file");
         app.add_option("--meta", o.meta, "KEY=VALUE stored in meta.json");

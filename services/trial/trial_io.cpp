@@ -31,10 +31,11 @@ void write_series(const fs::path& file, const std::vector<SeriesRow>& rows) {
   f << "t_s,x_m,y_m,theta_rad,s_m,e2_m,e3_rad,in_gap,vis_valid,vis_e2_m,vis_e3_rad,assist_active,speed_m_s,"
        "phi_y_rad,phi_d_rad,omega_rad_s\n";
   for (const SeriesRow& r : rows) {
-    f << num(r.t_s) << ',' << num(r.x_m) << ',' << num(r.y_m) << ',' << num(r.theta_rad) << ',' << num(r.s_m) << ','
-      << num(r.e2_m) << ',' << num(r.e3_rad) << ',' << (r.in_gap ? 1 : 0) << ',' << (r.vis_valid ? 1 : 0) << ','
-      << num(r.vis_e2_m) << ',' << num(r.vis_e3_rad) << ',' << (r.assist_active ? 1 : 0) << ',' << num(r.speed_m_s)
-      << ',' << num(r.phi_y_rad) << ',' << num(r.phi_d_rad) << ',' << num(r.omega_rad_s) << '\n';
+    f << num(r.t_s) << ',' << num(r.x_m) << ',' << num(r.y_m) << ',' << num(r.theta_rad) << ',' << num(r.s_m)
+      << ',' << num(r.e2_m) << ',' << num(r.e3_rad) << ',' << (r.in_gap ? 1 : 0) << ','
+      << (r.vis_valid ? 1 : 0) << ',' << num(r.vis_e2_m) << ',' << num(r.vis_e3_rad) << ','
+      << (r.assist_active ? 1 : 0) << ',' << num(r.speed_m_s) << ',' << num(r.phi_y_rad) << ','
+      << num(r.phi_d_rad) << ',' << num(r.omega_rad_s) << '\n';
   }
 }
 
@@ -59,15 +60,26 @@ nlohmann::ordered_json scenario_json(const scenario::Scenario& sc) {
   j["path_length_m"] = sc.path.length();
   nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
   for (const auto& g : sc.gaps)
-    gaps.push_back({{"label", g.label}, {"s_start_m", g.s_start_m}, {"s_end_m", g.s_end_m}, {"polyline", poly(g.s_start_m, g.s_end_m)}});
+    gaps.push_back({{"label", g.label},
+                    {"s_start_m", g.s_start_m},
+                    {"s_end_m", g.s_end_m},
+                    {"polyline", poly(g.s_start_m, g.s_end_m)}});
   j["gaps"] = gaps;
   nlohmann::ordered_json tags = nlohmann::ordered_json::array();
   for (const auto& t : sc.tags)
-    tags.push_back({{"id", t.id}, {"x_m", t.center.x}, {"y_m", t.center.y}, {"size_m", t.size_m}, {"curvature_after_1_m", t.curvature_after_1_m}});
+    tags.push_back({{"id", t.id},
+                    {"x_m", t.center.x},
+                    {"y_m", t.center.y},
+                    {"size_m", t.size_m},
+                    {"curvature_after_1_m", t.curvature_after_1_m}});
   j["tags"] = tags;
   nlohmann::ordered_json targets = nlohmann::ordered_json::array();
   for (const auto& t : sc.targets)
-    targets.push_back({{"id", t.id}, {"x_m", t.center.x}, {"y_m", t.center.y}, {"radius_m", t.radius_m}, {"slits", t.slits}});
+    targets.push_back({{"id", t.id},
+                       {"x_m", t.center.x},
+                       {"y_m", t.center.y},
+                       {"radius_m", t.radius_m},
+                       {"slits", t.slits}});
   j["targets"] = targets;
   j["start"] = {sc.vehicle_start.x, sc.vehicle_start.y, sc.vehicle_start.theta};
   const auto g = sc.path.pose_at(sc.goal_s_m);
@@ -87,26 +99,29 @@ void write_json(const fs::path& file, const nlohmann::ordered_json& j) {
   fs::rename(tmp, file);
 }
 
-void write_trials(const fs::path& run, const std::vector<TrialOutcome>& outcomes, const std::vector<ExtraColumns>& extras) {
+void write_trials(const fs::path& run, const std::vector<TrialOutcome>& outcomes,
+                  const std::vector<ExtraColumns>& extras) {
   fs::create_directories(run);
   std::set<std::string> extra_cols;
   for (const auto& e : extras)
     for (const auto& [k, v] : e) extra_cols.insert(k);
   std::ofstream f(run / "trials.csv");
   if (!f) throw std::runtime_error("cannot write " + (run / "trials.csv").string());
-  f << "participant,order,mode,seed,completed,time_s,rmse_e2_m,rmse_e3_rad,rmse_e2_vision_m,rmse_e3_vision_rad,"
-       "max_abs_e2_m,assist_active_fraction,path_lost_episodes,targets_total,targets_recognised,targets_correct";
+  f << "participant,order,mode,seed,completed,time_s,rmse_e2_m,rmse_e3_rad,rmse_e2_vision_m,rmse_e3_vision_"
+       "rad,"
+       "max_abs_e2_m,assist_active_fraction,path_lost_episodes,targets_total,targets_recognised,targets_"
+       "correct";
   for (const auto& c : extra_cols) f << ',' << c;
   f << '\n';
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const TrialOutcome& o = outcomes[i];
     const TrialMetrics& m = o.metrics;
-    f << o.trial.participant << ',' << o.trial.order << ',' << to_string(o.trial.mode) << ',' << o.trial.seed << ','
-      << (m.completed ? 1 : 0) << ',' << num(m.time_s) << ',' << num(m.rmse_e2_m) << ',' << num(m.rmse_e3_rad) << ','
-      << opt(m.rmse_e2_vision_m) << ',' << opt(m.rmse_e3_vision_rad) << ',' << num(m.max_abs_e2_m) << ','
-      << num(m.assist_active_fraction) << ',' << m.path_lost_episodes << ',' << o.targets_total << ','
-      << o.targets_recognised << ',' << o.targets_correct;
+    f << o.trial.participant << ',' << o.trial.order << ',' << to_string(o.trial.mode) << ',' << o.trial.seed
+      << ',' << (m.completed ? 1 : 0) << ',' << num(m.time_s) << ',' << num(m.rmse_e2_m) << ','
+      << num(m.rmse_e3_rad) << ',' << opt(m.rmse_e2_vision_m) << ',' << opt(m.rmse_e3_vision_rad) << ','
+      << num(m.max_abs_e2_m) << ',' << num(m.assist_active_fraction) << ',' << m.path_lost_episodes << ','
+      << o.targets_total << ',' << o.targets_recognised << ',' << o.targets_correct;
     for (const auto& c : extra_cols) {
       std::string v;
       if (i < extras.size())
@@ -124,8 +139,10 @@ void write_trials(const fs::path& run, const std::vector<TrialOutcome>& outcomes
     s["rmse_e3_rad"] = m.rmse_e3_rad;
     s["time_s"] = m.time_s;
     s["assist_active_fraction"] = m.assist_active_fraction;
-    s["rmse_e2_vision_m"] = m.rmse_e2_vision_m ? nlohmann::ordered_json(*m.rmse_e2_vision_m) : nlohmann::ordered_json();
-    s["rmse_e3_vision_rad"] = m.rmse_e3_vision_rad ? nlohmann::ordered_json(*m.rmse_e3_vision_rad) : nlohmann::ordered_json();
+    s["rmse_e2_vision_m"] =
+        m.rmse_e2_vision_m ? nlohmann::ordered_json(*m.rmse_e2_vision_m) : nlohmann::ordered_json();
+    s["rmse_e3_vision_rad"] =
+        m.rmse_e3_vision_rad ? nlohmann::ordered_json(*m.rmse_e3_vision_rad) : nlohmann::ordered_json();
     s["max_abs_e2_m"] = m.max_abs_e2_m;
     s["path_lost_episodes"] = m.path_lost_episodes;
     s["targets_total"] = o.targets_total;

@@ -1,9 +1,9 @@
 // Writing a run folder: the layout tools/analyze.py reads.
 //   RUN/trials.csv                   one row per trial (TRIALS_COLUMNS)
-//   RUN/summary.json                 per trial: mode, rmse_e2_m, rmse_e3_rad, time_s, assist_active_fraction, ...
-//   RUN/timeseries/p<P>_<MODE>.csv   20 Hz series of one trial
-//   RUN/scenario.json                the map: pool, dense path polyline, gaps, tags, targets
-//   RUN/meta.json                    what was run: version, seed, scenario, configs
+//   RUN/summary.json                 per trial: mode, rmse_e2_m, rmse_e3_rad, time_s, assist_active_fraction,
+//   ... RUN/timeseries/p<P>_<MODE>.csv   20 Hz series of one trial RUN/scenario.json                the map:
+//   pool, dense path polyline, gaps, tags, targets RUN/meta.json                    what was run: version,
+//   seed, scenario, configs
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -17,9 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void set_text(char* dst, std::size_t cap, const std::string& s) {
-  std::snprintf(dst, cap, "%s", s.c_str());
-}
+void set_text(char* dst, std::size_t cap, const std::string& s) { std::snprintf(dst, cap, "%s", s.c_str()); }
 
 template <std::size_t N>
 void set_text(char (&dst)[N], const std::string& s) {
@@ -32,10 +30,13 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
   using namespace std::chrono;
   const dds::Participant& pp = ctx.participant();
   dds::Reader<cohelm_sim_SimTruth> truth_r(pp, cfg.topics.sim_truth, dds::Profile::Sensor, cfg.qos);
-  dds::Reader<cohelm_perception_PathObservation> vis_r(pp, cfg.topics.vision_path, dds::Profile::Command, cfg.qos, true, 64);
-  dds::Reader<cohelm_control_ControlStatus> status_r(pp, cfg.topics.control_status, dds::Profile::Sensor, cfg.qos, true, 64);
+  dds::Reader<cohelm_perception_PathObservation> vis_r(pp, cfg.topics.vision_path, dds::Profile::Command,
+                                                       cfg.qos, true, 64);
+  dds::Reader<cohelm_control_ControlStatus> status_r(pp, cfg.topics.control_status, dds::Profile::Sensor,
+                                                     cfg.qos, true, 64);
   dds::Reader<cohelm_mission_PathMap> map_r(pp, cfg.topics.mission_path, dds::Profile::Latched, cfg.qos);
-  dds::Reader<cohelm_mission_TrialEvent> event_r(pp, cfg.topics.trial_event, dds::Profile::Latched, cfg.qos, true, 64);
+  dds::Reader<cohelm_mission_TrialEvent> event_r(pp, cfg.topics.trial_event, dds::Profile::Latched, cfg.qos,
+                                                 true, 64);
   dds::Writer<cohelm_mission_TrialEvent> event_w(pp, cfg.topics.trial_event, dds::Profile::Latched, cfg.qos);
   dds::WaitSet ws(pp);
   ws.attach(ctx.stop_condition(), 0);
@@ -50,7 +51,8 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
   while (!ctx.stopping() && !(have_map && have_truth)) {
     if (duration<double>(steady_clock::now() - t_wait).count() > cfg.live_start_timeout_s) {
       ctx.log().error("no {} within {} s: are vehicle_io (sim) and the other services running on domain {}?",
-                      have_map ? cfg.topics.sim_truth : cfg.topics.mission_path, cfg.live_start_timeout_s, ctx.domain());
+                      have_map ? cfg.topics.sim_truth : cfg.topics.mission_path, cfg.live_start_timeout_s,
+                      ctx.domain());
       return 1;
     }
     have_map = have_map || map_r.take_latest(map);
@@ -64,7 +66,8 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
   try {
     sc = scenario::load_scenario(scenario::find_scenario(o.scenario.empty() ? scenario_name : o.scenario));
   } catch (const std::exception& e) {
-    ctx.log().warn("scenario '{}' not found locally ({}); the report will have no map", scenario_name, e.what());
+    ctx.log().warn("scenario '{}' not found locally ({}); the report will have no map", scenario_name,
+                   e.what());
   }
   const auto seed = static_cast<std::uint64_t>(o.seed >= 0 ? o.seed : cfg.seed);
   const fs::path run = o.out.empty() ? fs::path("runs") / "live" : fs::path(o.out);
@@ -76,8 +79,9 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
     if (ctx.stopping()) break;
     ++index;
     TrialOutcome out;
-    out.trial = {o.participant, static_cast<int>(index), mode_s == "CC" ? TrialMode::kCc : TrialMode::kMc,
-                 mix_seed(mix_seed(seed, static_cast<std::uint64_t>(o.participant)), mode_s == "CC" ? 2u : 1u)};
+    out.trial = {
+        o.participant, static_cast<int>(index), mode_s == "CC" ? TrialMode::kCc : TrialMode::kMc,
+        mix_seed(mix_seed(seed, static_cast<std::uint64_t>(o.participant)), mode_s == "CC" ? 2u : 1u)};
     out.targets_total = static_cast<int>(map->targets._length);
     cohelm_mission_TrialEvent ev{};
     ev.stamp_ns = dds::now_ns();
@@ -86,12 +90,14 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
     ev.participant = o.participant;
     set_text(ev.mode, mode_s);
     ev.value = static_cast<int32_t>(index);
-    set_text(ev.detail, "population_seed=" + std::to_string(seed) + " trial_seed=" + std::to_string(out.trial.seed));
+    set_text(ev.detail,
+             "population_seed=" + std::to_string(seed) + " trial_seed=" + std::to_string(out.trial.seed));
     event_w.write(ev);
     ctx.log().info("trial {} ({}): started, participant {}", index, mode_s, o.participant);
 
     // Settle: the vehicle is reset to the start and at rest; drop what came before.
-    const auto t_settle = steady_clock::now() + duration_cast<steady_clock::duration>(duration<double>(cfg.live_settle_s));
+    const auto t_settle =
+        steady_clock::now() + duration_cast<steady_clock::duration>(duration<double>(cfg.live_settle_s));
     while (!ctx.stopping() && steady_clock::now() < t_settle) {
       ws.wait(milliseconds(20));
       truth_r.take_each([](const cohelm_sim_SimTruth&, const dds_sample_info_t&) {});
@@ -138,9 +144,10 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
       });
       if (t >= next_series) {
         next_series += series_period;
-        out.series.push_back({t, last_truth.x_m, last_truth.y_m, last_truth.theta_rad, last_truth.s_m, last_truth.e2_m,
-                              last_truth.e3_rad, last_truth.in_gap, last_vis_valid, vis_e2, vis_e3,
-                              last_status.assist_active, last_status.speed_m_s, 0.0, 0.0, last_status.omega_rad_s});
+        out.series.push_back({t, last_truth.x_m, last_truth.y_m, last_truth.theta_rad, last_truth.s_m,
+                              last_truth.e2_m, last_truth.e3_rad, last_truth.in_gap, last_vis_valid, vis_e2,
+                              vis_e3, last_status.assist_active, last_status.speed_m_s, 0.0, 0.0,
+                              last_status.omega_rad_s});
       }
     }
     metrics.finish(t, goal);
@@ -154,8 +161,8 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
     set_text(end.detail, goal ? "goal reached" : (ctx.stopping() ? "stopped" : "time limit"));
     event_w.write(end);
     const auto& m = out.metrics;
-    ctx.log().info("trial {} ({}): {} in {:.1f} s, rmse e2 {:.4f} m, e3 {:.4f} rad, assist {:.0f} %", index, mode_s,
-                   goal ? "goal" : "not completed", m.time_s, m.rmse_e2_m, m.rmse_e3_rad,
+    ctx.log().info("trial {} ({}): {} in {:.1f} s, rmse e2 {:.4f} m, e3 {:.4f} rad, assist {:.0f} %", index,
+                   mode_s, goal ? "goal" : "not completed", m.time_s, m.rmse_e2_m, m.rmse_e3_rad,
                    100.0 * m.assist_active_fraction);
     outcomes.push_back(std::move(out));
   }

@@ -9,8 +9,8 @@
 #include "services/control/control_node.hpp"
 #include "services/haptic_console/console_node.hpp"
 #include "services/haptic_console/core/population.hpp"
-#include "services/vehicle_io/vehicle_io_node.hpp"
 #include "services/trial/trial_io.hpp"
+#include "services/vehicle_io/vehicle_io_node.hpp"
 
 #ifndef COHELM_VERSION
 #define COHELM_VERSION "unknown"
@@ -20,15 +20,18 @@ namespace cohelm::trial {
 namespace fs = std::filesystem;
 
 void describe(config::Binder& b, Config& c) {
-  b.integer("experiment.participants", c.participants, 1, 1000, "1", "simulated participants (each does MC and CC)");
+  b.integer("experiment.participants", c.participants, 1, 1000, "1",
+            "simulated participants (each does MC and CC)");
   b.integer("experiment.seed", c.seed, 0, INT64_MAX, "1", "master seed of the population and of every trial");
   b.text("experiment.scenario", c.scenario, "scenario name (deploy/scenarios/<name>.yaml) or file");
   b.integer("experiment.threads", c.threads, 1, 64, "1", "trials computed in parallel");
   b.flag("experiment.vision_in_loop", c.lockstep.vision_in_loop,
          "render every frame and run vision on it (false: control sees the true errors)");
-  b.num("experiment.time_limit_s", c.lockstep.time_limit_s, 1.0, 3600.0, "s", "a trial not at the goal by then ends");
+  b.num("experiment.time_limit_s", c.lockstep.time_limit_s, 1.0, 3600.0, "s",
+        "a trial not at the goal by then ends");
   b.num("experiment.control_rate_hz", c.lockstep.control_rate_hz, 10.0, 500.0, "Hz", "control cycle rate");
-  b.num("experiment.series_rate_hz", c.lockstep.series_rate_hz, 1.0, 100.0, "Hz", "time-series rows per second");
+  b.num("experiment.series_rate_hz", c.lockstep.series_rate_hz, 1.0, 100.0, "Hz",
+        "time-series rows per second");
   b.flag("experiment.jpeg", c.lockstep.camera.jpeg,
          "encode and decode every frame as JPEG in the lockstep loop, as the live system does (slower)");
   b.text("services.control_config", c.control_config,
@@ -36,11 +39,14 @@ void describe(config::Binder& b, Config& c) {
   b.text("services.vehicle_io_config", c.vehicle_io_config,
          "vehicle_io config the study uses (empty: deploy/config/vehicle_io.yaml)");
   b.text("services.haptic_console_config", c.haptic_console_config,
-         "haptic_console config the study uses: stick, haptics, maps, operator base (empty: deploy/config/haptic_console.yaml)");
+         "haptic_console config the study uses: stick, haptics, maps, operator base (empty: "
+         "deploy/config/haptic_console.yaml)");
   b.num("metrics.min_episode_s", c.lockstep.metrics.min_episode_s, 0.0, 10.0, "s",
         "shortest path-lost episode counted (vision invalid outside a gap)");
-  b.num("live.time_limit_s", c.live_time_limit_s, 1.0, 3600.0, "s", "a live trial not at the goal by then is aborted");
-  b.num("live.settle_s", c.live_settle_s, 0.0, 10.0, "s", "wait after TRIAL_START before measuring (vehicle reset)");
+  b.num("live.time_limit_s", c.live_time_limit_s, 1.0, 3600.0, "s",
+        "a live trial not at the goal by then is aborted");
+  b.num("live.settle_s", c.live_settle_s, 0.0, 10.0, "s",
+        "wait after TRIAL_START before measuring (vehicle reset)");
   b.num("live.start_timeout_s", c.live_start_timeout_s, 1.0, 600.0, "s",
         "how long to wait for sim/truth and mission/path before giving up");
   dds::describe(b, c.qos);
@@ -58,8 +64,8 @@ std::string stamp_now() {
   return buf;
 }
 
-nlohmann::ordered_json meta_json(const Config& cfg, const Options& o, const std::string& kind, std::uint64_t seed,
-                                 const std::string& scenario_file) {
+nlohmann::ordered_json meta_json(const Config& cfg, const Options& o, const std::string& kind,
+                                 std::uint64_t seed, const std::string& scenario_file) {
   nlohmann::ordered_json m;
   m["kind"] = kind;
   m["version"] = COHELM_VERSION;
@@ -68,8 +74,9 @@ nlohmann::ordered_json meta_json(const Config& cfg, const Options& o, const std:
   m["scenario_file"] = scenario_file;
   m["vision_in_loop"] = cfg.lockstep.vision_in_loop;
   const auto& cam = cfg.lockstep.camera;
-  m["camera"] = {{"width_px", cam.model.width_px}, {"height_px", cam.model.height_px}, {"fx_px", cam.model.fx_px},
-                 {"distance_m", cam.distance_m}, {"rate_hz", cam.rate_hz}, {"jpeg", cam.jpeg}};
+  m["camera"] = {{"width_px", cam.model.width_px}, {"height_px", cam.model.height_px},
+                 {"fx_px", cam.model.fx_px},       {"distance_m", cam.distance_m},
+                 {"rate_hz", cam.rate_hz},         {"jpeg", cam.jpeg}};
   m["control_rate_hz"] = cfg.lockstep.control_rate_hz;
   nlohmann::ordered_json ann = nlohmann::ordered_json::object();
   for (const auto& kv : o.meta) {
@@ -89,7 +96,9 @@ fs::path run_dir(const Options& o) {
 std::string service_config(const std::string& given, const std::string& service) {
   if (!given.empty()) return given;
   const std::string p = runtime::default_config_path(service);
-  if (p.empty()) throw config::ConfigError("services." + service + "_config: deploy/config/" + service + ".yaml not found");
+  if (p.empty())
+    throw config::ConfigError("services." + service + "_config: deploy/config/" + service +
+                              ".yaml not found");
   return p;
 }
 
@@ -98,7 +107,8 @@ std::string service_config(const std::string& given, const std::string& service)
 LockstepConfig lockstep_config(const Config& cfg) {
   LockstepConfig lc = cfg.lockstep;
   // control: the same keys and checks the control service applies.
-  const auto cc = config::load<control::Config>(service_config(cfg.control_config, "control"), {}, &control::describe);
+  const auto cc =
+      config::load<control::Config>(service_config(cfg.control_config, "control"), {}, &control::describe);
   lc.control = control::core_params(cc);
   lc.control_rate_hz = cc.rate_hz;
   // vehicle_io (sim): the hull, thrusters, onboard controller, current, gate and camera.
@@ -114,8 +124,8 @@ LockstepConfig lockstep_config(const Config& cfg) {
   lc.camera.jpeg_quality = sp.jpeg_quality;
   lc.camera.noise_seed = sp.noise_seed;
   // haptic_console (sim device): the stick, the haptic controller and the maps.
-  const auto hc_cfg = config::load<haptic_console::Config>(service_config(cfg.haptic_console_config, "haptic_console"),
-                                                           {}, &haptic_console::describe);
+  const auto hc_cfg = config::load<haptic_console::Config>(
+      service_config(cfg.haptic_console_config, "haptic_console"), {}, &haptic_console::describe);
   haptic_console::validate(hc_cfg);
   lc.console = hc_cfg.console;
   // The console's yaw map must be control's h, or the operator would aim the stick at a
@@ -124,8 +134,9 @@ LockstepConfig lockstep_config(const Config& cfg) {
   const auto& c = lc.control;
   if (y.omega_max_rad_s != c.omega_max_rad_s || y.phi_max_rad != c.phi_max_rad ||
       y.phi_deadband_rad != c.phi_deadband_rad || y.rounding_frac != c.stick_rounding)
-    throw config::ConfigError("haptic_console yaw.* and control stick.*/limits.omega_max_rad_s describe different "
-                              "stick maps; they must be the same h");
+    throw config::ConfigError(
+        "haptic_console yaw.* and control stick.*/limits.omega_max_rad_s describe different "
+        "stick maps; they must be the same h");
   return lc;
 }
 
@@ -139,16 +150,18 @@ int run_experiment(runtime::Context& ctx, const Config& cfg_in, const Options& o
   const scenario::Scenario sc = scenario::load_scenario(file);
   const auto seed = static_cast<std::uint64_t>(cfg.seed);
   const auto schedule = crossover_schedule(cfg.participants, seed);
-  const auto hc_cfg = config::load<haptic_console::Config>(service_config(cfg.haptic_console_config, "haptic_console"),
-                                                           {}, &haptic_console::describe);
-  const auto population = haptic_console::draw_population({}, seed, static_cast<std::size_t>(cfg.participants), hc_cfg.op);
+  const auto hc_cfg = config::load<haptic_console::Config>(
+      service_config(cfg.haptic_console_config, "haptic_console"), {}, &haptic_console::describe);
+  const auto population =
+      haptic_console::draw_population({}, seed, static_cast<std::size_t>(cfg.participants), hc_cfg.op);
   std::unique_ptr<vehicle_io::SurfaceRenderer> renderer;
   if (cfg.lockstep.vision_in_loop)
-    renderer = std::make_unique<vehicle_io::SurfaceRenderer>(sc, cfg.lockstep.camera.model, cfg.lockstep.render);
+    renderer =
+        std::make_unique<vehicle_io::SurfaceRenderer>(sc, cfg.lockstep.camera.model, cfg.lockstep.render);
   const fs::path run = run_dir(o);
-  ctx.log().info("experiment: {} participants x MC/CC on {} ({} trials, {} threads, vision {}) -> {}", cfg.participants,
-                 sc.name, schedule.size(), cfg.threads, cfg.lockstep.vision_in_loop ? "in the loop" : "ideal",
-                 run.string());
+  ctx.log().info("experiment: {} participants x MC/CC on {} ({} trials, {} threads, vision {}) -> {}",
+                 cfg.participants, sc.name, schedule.size(), cfg.threads,
+                 cfg.lockstep.vision_in_loop ? "in the loop" : "ideal", run.string());
   ctx.ready();
 
   std::vector<TrialOutcome> outcomes(schedule.size());
@@ -163,15 +176,16 @@ int run_experiment(runtime::Context& ctx, const Config& cfg_in, const Options& o
       if (i >= schedule.size() || ctx.stopping() || failed.load()) return;
       try {
         const ScheduledTrial& t = schedule[i];
-        outcomes[i] = run_lockstep_trial(cfg.lockstep, sc, t, population[static_cast<std::size_t>(t.participant - 1)],
-                                         renderer.get());
+        outcomes[i] = run_lockstep_trial(
+            cfg.lockstep, sc, t, population[static_cast<std::size_t>(t.participant - 1)], renderer.get());
         std::lock_guard<std::mutex> lk(log_m);
         const auto& m = outcomes[i].metrics;
-        ctx.log().info("p{:02d} {} ({}): {} in {:.1f} s, rmse e2 {:.4f} m, e3 {:.4f} rad, assist {:.0f} %, lost {} "
-                       "[{:.1f} s wall]",
-                       t.participant, to_string(t.mode), t.order, m.completed ? "goal" : "time limit", m.time_s,
-                       m.rmse_e2_m, m.rmse_e3_rad, 100.0 * m.assist_active_fraction, m.path_lost_episodes,
-                       outcomes[i].wall_s);
+        ctx.log().info(
+            "p{:02d} {} ({}): {} in {:.1f} s, rmse e2 {:.4f} m, e3 {:.4f} rad, assist {:.0f} %, lost {} "
+            "[{:.1f} s wall]",
+            t.participant, to_string(t.mode), t.order, m.completed ? "goal" : "time limit", m.time_s,
+            m.rmse_e2_m, m.rmse_e3_rad, 100.0 * m.assist_active_fraction, m.path_lost_episodes,
+            outcomes[i].wall_s);
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lk(log_m);
         error = e.what();

@@ -21,8 +21,8 @@ struct Config {
   int threads{2};
   bool vision_in_loop{true};
   LockstepConfig lockstep{};
-  std::string control_config;     ///< empty: deploy/config/control.yaml
-  std::string vehicle_io_config;  ///< empty: deploy/config/vehicle_io.yaml
+  std::string control_config;         ///< empty: deploy/config/control.yaml
+  std::string vehicle_io_config;      ///< empty: deploy/config/vehicle_io.yaml
   std::string haptic_console_config;  ///< empty: deploy/config/haptic_console.yaml
   // live
   double live_time_limit_s{120.0};
@@ -34,14 +34,14 @@ struct Config {
 void describe(config::Binder& b, Config& c);
 
 struct Options {
-  std::string command;        ///< experiment | live
-  std::string out;            ///< run folder
+  std::string command;                         ///< experiment | live
+  std::string out;                             ///< run folder
   std::vector<std::string> modes{"MC", "CC"};  ///< live: the trials to run, in order
-  int participant{1};         ///< live: the simulated participant
-  int participants{0};        ///< experiment: overrides the config when > 0
-  int64_t seed{-1};           ///< overrides the config when >= 0
-  std::string scenario;       ///< overrides the config when not empty
-  std::vector<std::string> meta;  ///< KEY=VALUE stored in meta.json
+  int participant{1};                          ///< live: the simulated participant
+  int participants{0};                         ///< experiment: overrides the config when > 0
+  int64_t seed{-1};                            ///< overrides the config when >= 0
+  std::string scenario;                        ///< overrides the config when not empty
+  std::vector<std::string> meta;               ///< KEY=VALUE stored in meta.json
 };
 
 /// The lockstep parameters: the trial's own keys, and the cores' parameters loaded from the

@@ -36,7 +36,9 @@ class Process {
   /// Waits until a line matching `pattern` has been printed (lines printed earlier count).
   bool wait_for(const std::string& pattern, std::chrono::milliseconds timeout);
   /// Waits for the service's "ready" line.
-  bool wait_ready(std::chrono::milliseconds timeout = std::chrono::seconds(15)) { return wait_for("\\] ready", timeout); }
+  bool wait_ready(std::chrono::milliseconds timeout = std::chrono::seconds(15)) {
+    return wait_for("\\] ready", timeout);
+  }
   /// Sends a signal.
   void signal(int sig);
   /// SIGTERM, wait up to grace, then SIGKILL. Returns the exit status (128+N for signal N).

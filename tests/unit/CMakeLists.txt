@@ -4,3 +4,8 @@ foreach(area config dds control vehicle_io_sim scenario render vision haptic_con
     add_subdirectory(${area})
   endif()
 endforeach()
+
+find_program(COHELM_CLANG_FORMAT clang-format)
+if(COHELM_CLANG_FORMAT)
+  add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
+endif()

@@ -53,7 +53,8 @@ TEST(Geometry, ProjectionMatchesBruteForce) {
     Vec2 p{ux(rng), uy(rng)};
     Projection pr = path.project(p);
     double best = 1e9;
-    for (double s = 0; s <= path.length(); s += 1e-4) best = std::min(best, norm(p - path.pose_at(s).position()));
+    for (double s = 0; s <= path.length(); s += 1e-4)
+      best = std::min(best, norm(p - path.pose_at(s).position()));
     ASSERT_NEAR(pr.distance_m, best, 1e-6) << "point " << p.x << "," << p.y;
     // At an interior closest point the offset is perpendicular to the tangent: e1 = 0.
     if (pr.s_m > 1e-6 && pr.s_m < path.length() - 1e-6) {

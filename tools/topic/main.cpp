@@ -114,13 +114,15 @@ int hz(const dds::Participant& pp, const Args& a, dds::Profile prof) {
       if (periods.empty()) {
         std::printf("%s: no samples\n", a.topic.c_str());
       } else {
-        const double mean = std::accumulate(periods.begin(), periods.end(), 0.0) / static_cast<double>(periods.size());
+        const double mean =
+            std::accumulate(periods.begin(), periods.end(), 0.0) / static_cast<double>(periods.size());
         double var = 0.0;
         for (double p : periods) var += (p - mean) * (p - mean);
         const double sd = std::sqrt(var / static_cast<double>(periods.size()));
         const auto [mn, mx] = std::minmax_element(periods.begin(), periods.end());
-        std::printf("%s: rate %.2f Hz  period mean %.3f ms  jitter(sd) %.3f ms  min %.3f ms  max %.3f ms  (n=%zu)\n",
-                    a.topic.c_str(), 1.0 / mean, mean * 1e3, sd * 1e3, *mn * 1e3, *mx * 1e3, periods.size());
+        std::printf(
+            "%s: rate %.2f Hz  period mean %.3f ms  jitter(sd) %.3f ms  min %.3f ms  max %.3f ms  (n=%zu)\n",
+            a.topic.c_str(), 1.0 / mean, mean * 1e3, sd * 1e3, *mn * 1e3, *mx * 1e3, periods.size());
       }
       std::fflush(stdout);
       periods.clear();
@@ -150,7 +152,8 @@ int pub(const dds::Participant& pp, const Args& a, dds::Profile prof) {
   // not symmetric); a short delay lets a keep-last-1 writer's first samples reach them.
   std::this_thread::sleep_for(std::chrono::duration<double>(a.delay_s));
   const int count = a.count > 0 ? a.count : (a.rate_hz > 0 ? 0 : 1);
-  const auto period = a.rate_hz > 0 ? std::chrono::duration<double>(1.0 / a.rate_hz) : std::chrono::duration<double>(0);
+  const auto period =
+      a.rate_hz > 0 ? std::chrono::duration<double>(1.0 / a.rate_hz) : std::chrono::duration<double>(0);
   auto next = Clock::now();
   int sent = 0;
   while (!g_stop.load() && (count == 0 || sent < count)) {
@@ -166,8 +169,10 @@ int pub(const dds::Participant& pp, const Args& a, dds::Profile prof) {
     }
   }
   // Reliable delivery and late joiners of latched topics need the writer a while longer.
-  const auto linger_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(a.linger_s));
-  while (!g_stop.load() && Clock::now() < linger_end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const auto linger_end =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(a.linger_s));
+  while (!g_stop.load() && Clock::now() < linger_end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   return 0;
 }
 
@@ -192,14 +197,17 @@ int list(const dds::Participant& pp, double duration_s) {
     int readers{0};
   };
   std::map<std::string, Seen> topics;
-  dds::Entity pubs(dds::check(dds_create_reader(pp.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
-                              "dds_create_reader(DCPSPublication)"));
-  dds::Entity subs(dds::check(dds_create_reader(pp.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
-                              "dds_create_reader(DCPSSubscription)"));
+  dds::Entity pubs(
+      dds::check(dds_create_reader(pp.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+                 "dds_create_reader(DCPSPublication)"));
+  dds::Entity subs(
+      dds::check(dds_create_reader(pp.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+                 "dds_create_reader(DCPSSubscription)"));
   const auto own = dds_get_participant(pp.handle());
   dds_guid_t own_guid{};
   dds_get_guid(own, &own_guid);
-  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
+  const auto end =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
   while (Clock::now() < end && !g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   for (int which = 0; which < 2; ++which) {
     const dds_entity_t rd = which == 0 ? pubs.handle() : subs.handle();
@@ -233,7 +241,8 @@ int list(const dds::Participant& pp, double duration_s) {
     return 0;
   }
   std::printf("%-20s %-40s %8s %8s\n", "topic", "type", "writers", "readers");
-  for (const auto& [name, s] : topics) std::printf("%-20s %-40s %8d %8d\n", name.c_str(), s.type.c_str(), s.writers, s.readers);
+  for (const auto& [name, s] : topics)
+    std::printf("%-20s %-40s %8d %8d\n", name.c_str(), s.type.c_str(), s.writers, s.readers);
   return 0;
 }
 
@@ -261,10 +270,12 @@ int main(int argc, char** argv) {
   c_hz->add_option("--duration", a.duration_s, "stop after S seconds");
   auto* c_pub = app.add_subcommand("pub", "publish samples");
   add_topic(c_pub);
-  c_pub->add_option("--json", a.payload, "the sample as JSON; absent fields are zero, stamp_ns is set when absent");
+  c_pub->add_option("--json", a.payload,
+                    "the sample as JSON; absent fields are zero, stamp_ns is set when absent");
   c_pub->add_option("--rate", a.rate_hz, "publish repeatedly at HZ until Ctrl-C or --count");
   c_pub->add_option("--count", a.count, "number of samples");
-  c_pub->add_option("--wait-match", a.wait_match_s, "wait up to S seconds for a reader before the first sample");
+  c_pub->add_option("--wait-match", a.wait_match_s,
+                    "wait up to S seconds for a reader before the first sample");
   c_pub->add_option("--delay", a.delay_s, "wait S seconds after the first match before publishing");
   c_pub->add_option("--linger", a.linger_s, "keep the writer S seconds after the last sample");
   CLI11_PARSE(app, argc, argv);

@@ -17,7 +17,8 @@ class DelayLine {
   /// horizon_s: samples older than (newest stamp - horizon_s) are kept only while they are
   /// still the answer to a query at that age; > 0, s. capacity: the most samples held
   /// (at least horizon x push rate + 2); when full, the oldest goes first.
-  DelayLine(double horizon_s, std::size_t capacity) : horizon_s_(horizon_s), ring_(capacity < 2 ? 2 : capacity) {}
+  DelayLine(double horizon_s, std::size_t capacity)
+      : horizon_s_(horizon_s), ring_(capacity < 2 ? 2 : capacity) {}
 
   /// Appends a sample; stamps must not decrease (a decreasing stamp clears the line first).
   void push(double t_s, const T& value) {

@@ -80,7 +80,9 @@ SimOperator::SimOperator(const OperatorParams& p, OperatorWorld world, const Yaw
       arm_(p.arm),
       // The longest delay asked for is the reaction delay plus the glance's extra.
       line_(p.reaction_delay_s + p.glance_extra_delay_s + 0.5,
-            static_cast<std::size_t>((p.reaction_delay_s + p.glance_extra_delay_s + 0.5) * p.perception_rate_hz) + 4) {
+            static_cast<std::size_t>((p.reaction_delay_s + p.glance_extra_delay_s + 0.5) *
+                                     p.perception_rate_hz) +
+                4) {
   validate(p);
   require(!world_.path.empty(), kWhere, "the path is empty");
   for (const Gap& g : world_.gaps) {

@@ -15,8 +15,8 @@ namespace vs = cohelm::vehicle_io::sim;
 
 constexpr std::int64_t kTickNs = 1'000'000;  // 1 kHz base clock
 constexpr double kTickS = 1e-3;
-constexpr int kOperatorSampleTicks = 10;     // operator/input at 100 Hz
-constexpr int kTruthTicks = 10;              // sim/truth at 100 Hz
+constexpr int kOperatorSampleTicks = 10;  // operator/input at 100 Hz
+constexpr int kTruthTicks = 10;           // sim/truth at 100 Hz
 
 hc::AssistReason to_hc(control::AssistReason r) {
   // Same order in both (both mirror control.idl).
@@ -39,8 +39,9 @@ vision::TagTable tag_table(const scenario::Scenario& sc) {
   return t;
 }
 
-TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scenario& sc, const ScheduledTrial& trial,
-                                const hc::OperatorParams& op_params, const vehicle_io::SurfaceRenderer* shared) {
+TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scenario& sc,
+                                const ScheduledTrial& trial, const hc::OperatorParams& op_params,
+                                const vehicle_io::SurfaceRenderer* shared) {
   const auto wall0 = std::chrono::steady_clock::now();
   TrialOutcome out;
   out.trial = trial;
@@ -66,7 +67,8 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
   vs::SimVehicle vehicle(vp, sc.vehicle_start);
   vs::CommandGate gate(cfg.gate);
 
-  const control::ModeRequest mode_req = trial.mode == TrialMode::kCc ? control::ModeRequest::kCc : control::ModeRequest::kMc;
+  const control::ModeRequest mode_req =
+      trial.mode == TrialMode::kCc ? control::ModeRequest::kCc : control::ModeRequest::kMc;
   const std::int64_t control_ticks = std::max<std::int64_t>(1, std::llround(1000.0 / cfg.control_rate_hz));
   const std::int64_t series_ticks = std::max<std::int64_t>(1, std::llround(1000.0 / cfg.series_rate_hz));
   const double frame_period_s = 1.0 / cfg.camera.rate_hz;
@@ -101,14 +103,16 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
       control::PathSample ps;
       ps.stamp_ns = t_ns;
       if (cfg.vision_in_loop) {
-        shared->render(vehicle.pose(), cfg.camera.distance_m, mix_seed(mix_seed(trial.seed, cfg.camera.noise_seed), frame_index), img);
+        shared->render(vehicle.pose(), cfg.camera.distance_m,
+                       mix_seed(mix_seed(trial.seed, cfg.camera.noise_seed), frame_index), img);
         vision::Observation ob;
         if (cfg.camera.jpeg) {
           vehicle_io::encode_jpeg(img, cfg.camera.jpeg_quality, jpeg);
           ob = vision.process({jpeg, vision::Encoding::kJpeg, 0, 0}, cam, cfg.camera.distance_m, tags, t_ns);
         } else {
           const std::span<const std::uint8_t> raw(img.data, img.total() * img.elemSize());
-          ob = vision.process({raw, vision::Encoding::kBgr8, img.cols, img.rows}, cam, cfg.camera.distance_m, tags, t_ns);
+          ob = vision.process({raw, vision::Encoding::kBgr8, img.cols, img.rows}, cam, cfg.camera.distance_m,
+                              tags, t_ns);
         }
         ps.valid = ob.valid;
         ps.e2_m = ob.e2_m;
@@ -139,8 +143,12 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
       cout = ctl.step(cin, t_ns);
       const vs::BodyVelocity cmd{cout.command.v_xi_m_s, cout.command.v_eta_m_s, cout.command.omega_rad_s};
       gate.submit(cmd, t);
-      guidance = hc::GuidanceSample{t, cout.guidance.phi_d_rad, cout.guidance.kp_n_rad, cout.guidance.kd_n_s_rad,
-                                    cout.guidance.active, cout.guidance.blend};
+      guidance = hc::GuidanceSample{t,
+                                    cout.guidance.phi_d_rad,
+                                    cout.guidance.kp_n_rad,
+                                    cout.guidance.kd_n_s_rad,
+                                    cout.guidance.active,
+                                    cout.guidance.blend};
       metrics.add_status(t, cout.status.assist_active);
     }
 
@@ -152,7 +160,8 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
     oin.velocity_body_m_s = {nu.u_m_s, nu.v_m_s};
     oin.yaw_rate_rad_s = nu.r_rad_s;
     oin.stick = console.stick();
-    oin.assist.mode = cout.status.mode == control::Mode::kCc ? hc::ControlMode::kCooperative : hc::ControlMode::kManual;
+    oin.assist.mode =
+        cout.status.mode == control::Mode::kCc ? hc::ControlMode::kCooperative : hc::ControlMode::kManual;
     oin.assist.active = cout.guidance.active;
     oin.assist.reason = to_hc(cout.status.reason);
     oin.assist.phi_d_rad = cout.guidance.phi_d_rad;
@@ -191,9 +200,10 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
     }
     if (k % series_ticks == 0) {
       const geometry::Pose2 q = vehicle.pose();
-      out.series.push_back({t, q.x, q.y, q.theta, truth.s_m, truth.e2_m, truth.e3_rad, truth.in_gap, last_vis_valid,
-                            last_vis_e2, last_vis_e3, cout.status.assist_active, con.speed_m_s, con.stick.phi_rad,
-                            cout.guidance.phi_d_rad, cout.command.omega_rad_s});
+      out.series.push_back({t, q.x, q.y, q.theta, truth.s_m, truth.e2_m, truth.e3_rad, truth.in_gap,
+                            last_vis_valid, last_vis_e2, last_vis_e3, cout.status.assist_active,
+                            con.speed_m_s, con.stick.phi_rad, cout.guidance.phi_d_rad,
+                            cout.command.omega_rad_s});
     }
   }
   metrics.finish(static_cast<double>(k - 1) * kTickS, goal);

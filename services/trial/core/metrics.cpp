@@ -72,7 +72,8 @@ TrialMetrics MetricsAccumulator::result() const {
     m.rmse_e3_vision_rad = std::sqrt(sum_ve3_ / static_cast<double>(n_vis_valid_));
   }
   m.max_abs_e2_m = max_e2_;
-  m.assist_active_fraction = n_status_ > 0 ? static_cast<double>(n_active_) / static_cast<double>(n_status_) : 0.0;
+  m.assist_active_fraction =
+      n_status_ > 0 ? static_cast<double>(n_active_) / static_cast<double>(n_status_) : 0.0;
   m.path_lost_episodes = episodes_;
   m.path_lost_s = lost_s_;
   m.truth_samples = n_truth_;

@@ -12,10 +12,10 @@ enum class TrialMode { kMc, kCc };
 const char* to_string(TrialMode m);
 
 struct ScheduledTrial {
-  int participant{0};      ///< 1-based
-  int order{1};            ///< 1 or 2: position in the participant's pair
+  int participant{0};  ///< 1-based
+  int order{1};        ///< 1 or 2: position in the participant's pair
   TrialMode mode{TrialMode::kMc};
-  std::uint64_t seed{0};   ///< the trial's own seed (sensor noise, current, ...)
+  std::uint64_t seed{0};  ///< the trial's own seed (sensor noise, current, ...)
 };
 
 /// Participants 1..n; odd participants do MC first, even ones CC first, so each order is

@@ -62,8 +62,9 @@ struct VisionConfig {
   DecodeLimits limits;
   TapeParams tape;
   TagParams tags;
-  int tag_every_n_frames{3};    ///< run the tag detector on every Nth frame (10 Hz at 30 fps is plenty to pass a tag), default 3, range 1..30
-  double min_confidence{0.4};   ///< below -> LOW_CONFIDENCE, default 0.4, range 0..1
+  int tag_every_n_frames{3};   ///< run the tag detector on every Nth frame (10 Hz at 30 fps is plenty to pass
+                               ///< a tag), default 3, range 1..30
+  double min_confidence{0.4};  ///< below -> LOW_CONFIDENCE, default 0.4, range 0..1
   double prior_timeout_s{0.5};  ///< direction prior usable this long, default 0.5, range 0..10, s
   double tag_pending_timeout_s{
       5.0};  ///< a tag seen ahead is forgotten after this long unseen, default 5, range 0.1..60, s

@@ -7,8 +7,8 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/dds/participant.hpp"
@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   q.command_lease_s = 0;
   const bool is_ping = mode == "ping";
   const char* prof_env = std::getenv("BENCH_PROFILE");
-  const dds::Profile prof = prof_env != nullptr && std::string(prof_env) == "sensor" ? dds::Profile::Sensor : dds::Profile::Command;
+  const dds::Profile prof =
+      prof_env != nullptr && std::string(prof_env) == "sensor" ? dds::Profile::Sensor : dds::Profile::Command;
   dds::Writer<Cmd> w(pp, is_ping ? "bench/ping" : "bench/pong", prof, q);
   dds::Reader<Cmd> r(pp, is_ping ? "bench/pong" : "bench/ping", prof, q);
   dds::Owned<Cmd> in;
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
   std::sort(rtt_us.begin(), rtt_us.end());
   const double med = rtt_us[rtt_us.size() / 2];
   const double p99 = rtt_us[std::min(rtt_us.size() - 1, rtt_us.size() * 99 / 100)];
-  std::printf("cohelm_dds roundtrip: n %zu  median %.1f us  p99 %.1f us  max %.1f us  lost %d\n", rtt_us.size(), med,
-              p99, rtt_us.back(), lost);
+  std::printf("cohelm_dds roundtrip: n %zu  median %.1f us  p99 %.1f us  max %.1f us  lost %d\n",
+              rtt_us.size(), med, p99, rtt_us.back(), lost);
   return 0;
 }

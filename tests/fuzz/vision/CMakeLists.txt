@@ -12,3 +12,12 @@ if(COHELM_CLANGXX)
     COMMENT "libFuzzer build of the vision core (clang, ASan)"
     VERBATIM)
 endif()
+
+# The libFuzzer run itself, bounded (30 s of fuzzing after the clang build), in CTest and so
+# in CI: any crash, leak or sanitizer report fails it.
+if(COHELM_CLANGXX)
+  add_test(NAME fuzz_vision_libfuzzer
+    COMMAND ${CMAKE_COMMAND} -E env CXX=${COHELM_CLANGXX} WORK=${PROJECT_BINARY_DIR}/fuzz_vision_work
+      bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 30)
+  set_tests_properties(fuzz_vision_libfuzzer PROPERTIES TIMEOUT 400 LABELS fuzz)
+endif()

@@ -19,11 +19,12 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 TEST(QosEvents, DeadlineMissedThenLivelinessLostAfterSigkill) {
   dds::QosConfig q;  // the defaults the writer process uses too: deadline 0.1 s, lease 0.5 s
   dds::Participant pp(dds::resolve_domain(std::nullopt));
-  dds::Reader<cohelm_control_VelocityCommand> r(pp, std::string(dds::topics::kControlCommand), dds::Profile::Command, q);
+  dds::Reader<cohelm_control_VelocityCommand> r(pp, std::string(dds::topics::kControlCommand),
+                                                dds::Profile::Command, q);
 
   // 20 samples at 50 Hz, then the writer stays alive without writing.
-  Process pub("pub", {bin("cohelm-topic"), "pub", "control/command", "--json", R"({"v_xi_m_s": 0.1})", "--rate", "50",
-                      "--count", "20", "--wait-match", "10", "--linger", "60"});
+  Process pub("pub", {bin("cohelm-topic"), "pub", "control/command", "--json", R"({"v_xi_m_s": 0.1})",
+                      "--rate", "50", "--count", "20", "--wait-match", "10", "--linger", "60"});
   dds::Owned<cohelm_control_VelocityCommand> s;
   int got = 0;
   const auto t0 = Clock::now();
@@ -70,8 +71,8 @@ TEST(QosEvents, ProfilesHoldWhatDesignSays) {
   dds::QosConfig cfg;
   cfg.command_deadline_s = 0.08;
   cfg.command_lease_s = 0.4;
-  auto check_profile = [&](dds::Profile p, dds_reliability_kind_t rel, dds_durability_kind_t dur, dds_duration_t deadline,
-                           dds_duration_t lease) {
+  auto check_profile = [&](dds::Profile p, dds_reliability_kind_t rel, dds_durability_kind_t dur,
+                           dds_duration_t deadline, dds_duration_t lease) {
     dds::Qos q = dds::make_qos(p, cfg);
     dds_reliability_kind_t r{};
     dds_duration_t blk{};
@@ -86,8 +87,10 @@ TEST(QosEvents, ProfilesHoldWhatDesignSays) {
     EXPECT_EQ(h, DDS_HISTORY_KEEP_LAST);
     EXPECT_EQ(depth, 1);
     dds_duration_t dl = DDS_INFINITY;
-    if (dds_qget_deadline(q.get(), &dl)) EXPECT_EQ(dl, deadline);
-    else EXPECT_EQ(deadline, DDS_INFINITY);
+    if (dds_qget_deadline(q.get(), &dl))
+      EXPECT_EQ(dl, deadline);
+    else
+      EXPECT_EQ(deadline, DDS_INFINITY);
     dds_liveliness_kind_t lk{};
     dds_duration_t ls = DDS_INFINITY;
     if (dds_qget_liveliness(q.get(), &lk, &ls)) {
@@ -97,9 +100,12 @@ TEST(QosEvents, ProfilesHoldWhatDesignSays) {
       EXPECT_EQ(lease, DDS_INFINITY);
     }
   };
-  check_profile(dds::Profile::Sensor, DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, DDS_INFINITY, DDS_INFINITY);
-  check_profile(dds::Profile::Command, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, DDS_MSECS(80), DDS_MSECS(400));
-  check_profile(dds::Profile::Latched, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, DDS_INFINITY, DDS_INFINITY);
+  check_profile(dds::Profile::Sensor, DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, DDS_INFINITY,
+                DDS_INFINITY);
+  check_profile(dds::Profile::Command, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, DDS_MSECS(80),
+                DDS_MSECS(400));
+  check_profile(dds::Profile::Latched, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, DDS_INFINITY,
+                DDS_INFINITY);
   // The listener variant requests no deadline or lease, so it matches any writer.
   dds::Qos l = dds::make_listener_qos(dds::Profile::Command, cfg);
   dds_duration_t dl = 0;

@@ -32,8 +32,10 @@ TEST(Recorder, SigkillLosesAtMostOneSecond) {
   ASSERT_TRUE(rec.wait_ready());
   // This process publishes at 50 Hz and counts what it sent before the kill.
   dds::Participant pp(dds::resolve_domain(std::nullopt));
-  dds::Writer<cohelm_control_VelocityCommand> w(pp, std::string(dds::topics::kControlCommand), dds::Profile::Command, {});
-  for (int i = 0; i < 300 && w.matched() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  dds::Writer<cohelm_control_VelocityCommand> w(pp, std::string(dds::topics::kControlCommand),
+                                                dds::Profile::Command, {});
+  for (int i = 0; i < 300 && w.matched() == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_GT(w.matched(), 0);
   cohelm_control_VelocityCommand c{};
   const double rate_hz = 50.0;
@@ -50,7 +52,8 @@ TEST(Recorder, SigkillLosesAtMostOneSecond) {
   rec.stop();
   const std::size_t rows = data_rows(dir / "control_command.csv");
   std::printf("sent %d, on disk after SIGKILL %zu (lost %zu = %.2f s)\n", sent, rows,
-              static_cast<std::size_t>(sent) - rows, (static_cast<double>(sent) - static_cast<double>(rows)) / rate_hz);
+              static_cast<std::size_t>(sent) - rows,
+              (static_cast<double>(sent) - static_cast<double>(rows)) / rate_hz);
   EXPECT_GE(static_cast<double>(rows), sent - rate_hz * 1.0);
   EXPECT_LE(rows, static_cast<std::size_t>(sent));
   fs::remove_all(dir);
@@ -62,9 +65,11 @@ TEST(Recorder, RecordsAndReplaysFieldForField) {
   {
     Process rec("recorder", {bin("recorder"), "--out", dir.string(), "--meta", "seed=42"});
     ASSERT_TRUE(rec.wait_ready());
-    Process pub("pub", {bin("cohelm-topic"), "pub", "vision/path", "--json",
-                        R"({"valid":true,"e2_m":0.125,"e3_rad":-0.25,"rho_1_m":-1.5,"tag_ids":[3,7],"status":"OBS_OK"})",
-                        "--count", "20", "--rate", "50", "--wait-match", "10", "--delay", "0.5"});
+    Process pub(
+        "pub",
+        {bin("cohelm-topic"), "pub", "vision/path", "--json",
+         R"({"valid":true,"e2_m":0.125,"e3_rad":-0.25,"rho_1_m":-1.5,"tag_ids":[3,7],"status":"OBS_OK"})",
+         "--count", "20", "--rate", "50", "--wait-match", "10", "--delay", "0.5"});
     ASSERT_EQ(pub.wait_exit(std::chrono::seconds(20)).value_or(-1), 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     EXPECT_EQ(rec.stop(), 0);

@@ -20,13 +20,15 @@ namespace {
 void keys_of(const YAML::Node& n, const std::string& prefix, std::set<std::string>& out) {
   if (n.IsMap()) {
     for (auto it = n.begin(); it != n.end(); ++it)
-      keys_of(it->second, prefix.empty() ? it->first.as<std::string>() : prefix + "." + it->first.as<std::string>(), out);
+      keys_of(it->second,
+              prefix.empty() ? it->first.as<std::string>() : prefix + "." + it->first.as<std::string>(), out);
   } else {
     out.insert(prefix);
   }
 }
 
-const std::vector<std::string> kServices{"recorder", "control", "vehicle_io", "vision", "haptic_console", "trial"};
+const std::vector<std::string> kServices{"recorder", "control",        "vehicle_io",
+                                         "vision",   "haptic_console", "trial"};
 
 std::string tmp_file(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / name;
@@ -68,7 +70,8 @@ TEST(ServiceConfig, RejectedConfigsExitWithStatus2NamingTheKey) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const std::string path = tmp_file("cohelm_cfg_" + c.name + ".yaml", c.yaml);
-    auto [rc, out] = run("recorder " + c.name, {bin("recorder"), "--config", path, "--out", "/tmp/cohelm_unused"});
+    auto [rc, out] =
+        run("recorder " + c.name, {bin("recorder"), "--config", path, "--out", "/tmp/cohelm_unused"});
     EXPECT_EQ(rc, 2) << out;
     for (const auto& n : c.needles) EXPECT_NE(out.find(n), std::string::npos) << out;
     EXPECT_NE(out.find(path), std::string::npos) << "the message names the file: " << out;

@@ -74,7 +74,8 @@ TEST(TopicTool, EveryTypeArrivesFieldForField) {
     SCOPED_TRACE(topic);
     const nlohmann::ordered_json expected = sample_for(all[i].type_name);
     ASSERT_FALSE(expected.is_null()) << "no reflected type " << all[i].type_name;
-    Process echo("echo " + topic, {bin("cohelm-topic"), "echo", topic, "--json", "--count", "1", "--timeout", "20"});
+    Process echo("echo " + topic,
+                 {bin("cohelm-topic"), "echo", topic, "--json", "--count", "1", "--timeout", "20"});
     // Three identical samples: the sensor profile is best effort.
     Process pub("pub " + topic, {bin("cohelm-topic"), "pub", topic, "--json", expected.dump(), "--count", "3",
                                  "--rate", "20", "--wait-match", "10", "--linger", "1"});
@@ -97,14 +98,14 @@ TEST(TopicTool, LateJoinerOfLatchedTopicGetsLastSample) {
   first["name"] = "first";
   last["name"] = "last";
   // Two samples on a keep-last-1 transient-local topic, then the writer stays.
-  Process pub1("pub first", {bin("cohelm-topic"), "pub", "mission/path", "--json", first.dump(), "--wait-match", "0",
-                             "--linger", "0.2"});
+  Process pub1("pub first", {bin("cohelm-topic"), "pub", "mission/path", "--json", first.dump(),
+                             "--wait-match", "0", "--linger", "0.2"});
   ASSERT_EQ(pub1.wait_exit(std::chrono::seconds(10)).value_or(-1), 0);
-  Process pub("pub last", {bin("cohelm-topic"), "pub", "mission/path", "--json", last.dump(), "--wait-match", "0",
-                           "--linger", "30"});
+  Process pub("pub last", {bin("cohelm-topic"), "pub", "mission/path", "--json", last.dump(), "--wait-match",
+                           "0", "--linger", "30"});
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  auto [rc, out] = cohelm::testing::run("late echo", {bin("cohelm-topic"), "echo", "mission/path", "--json", "--count",
-                                                      "1", "--timeout", "10"});
+  auto [rc, out] = cohelm::testing::run("late echo", {bin("cohelm-topic"), "echo", "mission/path", "--json",
+                                                      "--count", "1", "--timeout", "10"});
   EXPECT_EQ(rc, 0) << out;
   nlohmann::ordered_json got;
   std::stringstream ss(out);
@@ -115,12 +116,12 @@ TEST(TopicTool, LateJoinerOfLatchedTopicGetsLastSample) {
 }
 
 TEST(TopicTool, BadJsonIsRejectedWithTheField) {
-  auto [rc, out] = cohelm::testing::run(
-      "pub bad", {bin("cohelm-topic"), "pub", "control/command", "--json", R"({"v_xi_m_s": "fast"})", "--wait-match", "0"});
+  auto [rc, out] = cohelm::testing::run("pub bad", {bin("cohelm-topic"), "pub", "control/command", "--json",
+                                                    R"({"v_xi_m_s": "fast"})", "--wait-match", "0"});
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("v_xi_m_s"), std::string::npos) << out;
-  auto [rc2, out2] = cohelm::testing::run(
-      "pub unknown", {bin("cohelm-topic"), "pub", "control/command", "--json", R"({"speed": 1})", "--wait-match", "0"});
+  auto [rc2, out2] = cohelm::testing::run("pub unknown", {bin("cohelm-topic"), "pub", "control/command",
+                                                          "--json", R"({"speed": 1})", "--wait-match", "0"});
   EXPECT_EQ(rc2, 2);
   EXPECT_NE(out2.find("speed"), std::string::npos) << out2;
 }

@@ -42,7 +42,8 @@ void expect_rejected(const std::string& yaml, const std::vector<std::string>& se
     (void)load<Demo>(path, sets, describe);
     ADD_FAILURE() << "accepted: " << yaml;
   } catch (const ConfigError& e) {
-    for (const auto& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what() << " lacks " << n;
+    for (const auto& n : needles)
+      EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what() << " lacks " << n;
   }
 }
 
@@ -60,7 +61,8 @@ TEST(Config, DefaultsFileAndOverridesApplyInOrder) {
 }
 
 TEST(Config, EveryFailureModeNamesFileAndKey) {
-  expect_rejected("law:\n  gian: 2\n", {}, {"unknown key", "law.gian", "cohelm_config_test_unknown"}, "unknown");
+  expect_rejected("law:\n  gian: 2\n", {}, {"unknown key", "law.gian", "cohelm_config_test_unknown"},
+                  "unknown");
   expect_rejected("law:\n  gain: fast\n", {}, {"law.gain", "not a number"}, "type");
   expect_rejected("law:\n  gain: 11\n", {}, {"law.gain", "out of range"}, "range");
   expect_rejected("law:\n  gain: .nan\n", {}, {"law.gain"}, "nan");

@@ -10,7 +10,9 @@ using namespace cohelm;
 using namespace cohelm::trial;
 
 namespace {
-scenario::Scenario load(const std::string& name) { return scenario::load_scenario(scenario::find_scenario(name)); }
+scenario::Scenario load(const std::string& name) {
+  return scenario::load_scenario(scenario::find_scenario(name));
+}
 }  // namespace
 
 TEST(Lockstep, IdealSensorTrialReachesTheGoalInBothModes) {
@@ -56,7 +58,9 @@ TEST(Lockstep, VisionInTheLoopIsDeterministicForASeed) {
   // The gap was seen as a gap: some frames invalid, most valid.
   EXPECT_GT(a.metrics.vision_valid, a.metrics.vision_samples * 8 / 10);
   EXPECT_LT(a.metrics.vision_valid, a.metrics.vision_samples);
-  std::printf("lockstep straight CC: %.1f s simulated in %.2f s wall (%lu frames), rmse e2 %.4f m truth / %.4f m vision\n",
-              a.metrics.time_s, a.wall_s, static_cast<unsigned long>(a.frames), a.metrics.rmse_e2_m,
-              *a.metrics.rmse_e2_vision_m);
+  std::printf(
+      "lockstep straight CC: %.1f s simulated in %.2f s wall (%lu frames), rmse e2 %.4f m truth / %.4f m "
+      "vision\n",
+      a.metrics.time_s, a.wall_s, static_cast<unsigned long>(a.frames), a.metrics.rmse_e2_m,
+      *a.metrics.rmse_e2_vision_m);
 }

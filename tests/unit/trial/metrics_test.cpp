@@ -48,7 +48,7 @@ TEST(Metrics, PathLostEpisodesCountOnlyOutsideGapsAndLongEnough) {
   run(1.0, true, false);
   run(0.2, false, false);  // 0.2 s: too short
   run(1.0, true, false);
-  run(2.0, false, true);   // in a gap: expected, not lost
+  run(2.0, false, true);  // in a gap: expected, not lost
   run(1.0, true, false);
   m.finish(t, false);
   const TrialMetrics r = m.result();
