@@ -1,5 +1,7 @@
 #include "services/control/control_node.hpp"
 
+#include "common/runtime/burst.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -213,24 +215,8 @@ PathSample to_sample(const PathMsg& m, std::int64_t recv_ns) {
 // Which input a fault came from; part of the burst key.
 enum class Source : std::uint8_t { kOperator, kPath, kVehicle, kMission, kOutput, kLoop };
 
-// Remembers when each kind of event last happened, to log only the first of a burst. The
-// kinds are few (topic x fault x field names from static strings), so the map stays small.
-class BurstLimiter {
- public:
-  using Key = std::tuple<Source, InputFault, std::string_view>;
-  explicit BurstLimiter(double quiet_s) : quiet_s_(quiet_s) {}
-  /// True when `key` was not seen in the last quiet_s (a burst starts: log it).
-  bool first_of_burst(const Key& key, double now_s) {
-    auto [it, inserted] = last_s_.try_emplace(key, now_s);
-    const bool starts = inserted || now_s - it->second > quiet_s_;
-    it->second = now_s;
-    return starts;
-  }
-
- private:
-  double quiet_s_;
-  std::map<Key, double> last_s_;
-};
+// The kinds of fault logged once per burst: topic x fault x field (static strings).
+using BurstLimiter = runtime::BurstLimiter<std::tuple<Source, InputFault, std::string_view>>;
 
 class ControlNode {
  public:

@@ -1,5 +1,7 @@
 #include "services/haptic_console/console_node.hpp"
 
+#include "common/runtime/burst.hpp"
+
 #include <pthread.h>
 #include <sched.h>
 #include <sys/prctl.h>
@@ -622,7 +624,6 @@ class ConsoleNode {
     trial_.participant = cfg.participant;
     trial_.population_seed = static_cast<std::uint64_t>(cfg.population_seed);
     trial_.trial_seed = static_cast<std::uint64_t>(cfg.trial_seed);
-    fault_last_s_.fill(-1e9);
     model_.device = cfg.device;
     model_.phi_max_rad = cfg.console.yaw.phi_max_rad;
   }
@@ -762,10 +763,7 @@ class ConsoleNode {
 
   void drop(Fault f, std::string_view what, double now_s) {
     ++dropped_;
-    double& last = fault_last_s_[static_cast<std::size_t>(f)];
-    const bool first = now_s - last > cfg_.fault_log_quiet_s;
-    last = now_s;
-    if (!first) return;
+    if (!faults_.first_of_burst(f, now_s)) return;
     ctx_.log().warn("{}: dropping samples: {} (logged once per burst; {} inputs dropped so far)",
                     kFaultTopic[static_cast<std::size_t>(f)], what, dropped_);
   }
@@ -1116,7 +1114,7 @@ class ConsoleNode {
   CameraFrame frame_;
   bool display_failed_logged_{false};
 
-  std::array<double, static_cast<std::size_t>(Fault::kCount)> fault_last_s_{};
+  runtime::BurstLimiter<Fault> faults_{cfg_.fault_log_quiet_s};
   std::uint64_t dropped_{0};
   std::uint32_t seq_{0};
   std::uint64_t last_cycle_{0};

@@ -1,5 +1,7 @@
 #include "services/vision/vision_node.hpp"
 
+#include "common/runtime/burst.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -174,25 +176,7 @@ enum class Fault : std::uint8_t {
   kCount
 };
 
-class FaultLog {
- public:
-  explicit FaultLog(double quiet_s) : quiet_s_(quiet_s) {}
-  /// Counts the fault; true when it starts a burst (log it).
-  bool note(Fault f, double now_s) {
-    const auto i = static_cast<std::size_t>(f);
-    ++count_[i];
-    const bool starts = !last_s_[i] || now_s - *last_s_[i] > quiet_s_;
-    last_s_[i] = now_s;
-    return starts;
-  }
-  std::uint64_t count(Fault f) const { return count_[static_cast<std::size_t>(f)]; }
-
- private:
-  static constexpr std::size_t kN = static_cast<std::size_t>(Fault::kCount);
-  double quiet_s_;
-  std::array<std::optional<double>, kN> last_s_{};
-  std::array<std::uint64_t, kN> count_{};
-};
+using FaultLog = runtime::BurstLimiter<Fault>;
 
 // Statistics of the frames handled in one stats window.
 struct Window {
@@ -296,7 +280,7 @@ class VisionNode {
     event_r_.take_each([&](const EventMsg& e, const dds_sample_info_t&) { on_event(e); });
     state_r_.take_each([&](const StateMsg& s, const dds_sample_info_t&) {
       if (!std::isfinite(s.camera_distance_m)) {
-        if (faults_.note(Fault::kBadState, now_s))
+        if (faults_.first_of_burst(Fault::kBadState, now_s))
           ctx_.log().warn(
               "{}: dropping samples with a non-finite camera_distance_m (logged once per burst; {} so far)",
               state_r_.topic_name(), faults_.count(Fault::kBadState));
@@ -309,7 +293,7 @@ class VisionNode {
 
   void on_mission(const MissionMsg& m, double now_s) {
     if (!dds::all_finite(m)) {
-      if (faults_.note(Fault::kBadMission, now_s))
+      if (faults_.first_of_burst(Fault::kBadMission, now_s))
         ctx_.log().warn("{}: dropping a map with non-finite fields (logged once per burst; {} so far)",
                         mission_r_.topic_name(), faults_.count(Fault::kBadMission));
       return;
@@ -386,7 +370,7 @@ class VisionNode {
     }
     if (seq > it->second) {
       skipped_ += seq - it->second - 1;
-    } else if (faults_.note(Fault::kSeqBack, now_s)) {
+    } else if (faults_.first_of_burst(Fault::kSeqBack, now_s)) {
       ctx_.log().warn("{}: frame seq of one writer went from {} to {} (logged once per burst)",
                       image_r_.topic_name(), it->second, seq);
     }
@@ -425,16 +409,16 @@ class VisionNode {
       }
     } catch (const std::exception& e) {
       obs = internal_error(e.what());
-      if (faults_.note(Fault::kException, now_s))
+      if (faults_.first_of_burst(Fault::kException, now_s))
         ctx_.log().error("frame {}: {} (logged once per burst; {} so far)", im.seq, obs.reason,
                          faults_.count(Fault::kException));
     } catch (...) {
       obs = internal_error("unknown exception");
-      if (faults_.note(Fault::kException, now_s))
+      if (faults_.first_of_burst(Fault::kException, now_s))
         ctx_.log().error("frame {}: {} ({} so far)", im.seq, obs.reason, faults_.count(Fault::kException));
     }
     if (obs.status == ObservationStatus::kBadFrame && obs.reason.rfind("internal error", 0) != 0 &&
-        faults_.note(Fault::kBadFrame, now_s)) {
+        faults_.first_of_burst(Fault::kBadFrame, now_s)) {
       ctx_.log().warn("bad frame {} ({} bytes): {} (logged once per burst; {} bad frames so far)", im.seq,
                       im.data._length, obs.reason, faults_.count(Fault::kBadFrame));
     }
@@ -446,7 +430,7 @@ class VisionNode {
     std::array<std::int32_t, kMaxTagIds> ids{};
     const std::size_t n_ids = std::min(o.tag_ids.size(), kMaxTagIds);
     std::copy_n(o.tag_ids.begin(), n_ids, ids.begin());
-    if (o.tag_ids.size() > kMaxTagIds && faults_.note(Fault::kTagIds, now_s))
+    if (o.tag_ids.size() > kMaxTagIds && faults_.first_of_burst(Fault::kTagIds, now_s))
       ctx_.log().warn("frame {}: {} tags detected, {} published", im.seq, o.tag_ids.size(), kMaxTagIds);
 
     PathMsg m{};
@@ -468,7 +452,7 @@ class VisionNode {
     const double proc_ms = static_cast<double>(runtime::mono_ns() - recv_mono_ns) * 1e-6;
     m.latency_ms = capture_to_recv_ms + proc_ms;
     m.stamp_ns = dds::now_ns();
-    if (!path_w_.write(m) && faults_.note(Fault::kWrite, now_s))
+    if (!path_w_.write(m) && faults_.first_of_burst(Fault::kWrite, now_s))
       ctx_.log().warn("{}: write failed ({} errors so far)", path_w_.topic_name(), path_w_.errors());
 
     ++processed_;
