@@ -20,5 +20,5 @@ if [ -x "$BUILD/bin/bench_vision" ]; then
 fi
 if [ -x "$ROOT/tests/bench/haptic/run.sh" ]; then
   section "haptic: 1 kHz loop period jitter while the system runs"
-  "$ROOT/tests/bench/haptic/run.sh" "$BUILD"
+  "$ROOT/tests/bench/haptic/run.sh" "$BUILD/bin"
 fi
