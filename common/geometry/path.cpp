@@ -127,9 +127,13 @@ Projection Path::project(Vec2 p, std::optional<double> s_hint, double tie_m) con
   if (s_hint && !candidates.empty()) {
     // Among near-ties prefer continuity with the previous arc length, so that the
     // reference does not jump between two legs of the path that are about as close.
+    // Only another LEG counts: a candidate close to the best in s is the same stretch of
+    // path (e.g. the clamped end of the previous segment at a joint), and preferring it
+    // would freeze s at the joint.
+    const double same_leg_m = std::max(4.0 * tie_m, 0.2);
     const Projection* pick = &best;
     for (const Projection& c : candidates) {
-      if (c.distance_m <= best.distance_m + tie_m &&
+      if (c.distance_m <= best.distance_m + tie_m && std::abs(c.s_m - best.s_m) > same_leg_m &&
           std::abs(c.s_m - *s_hint) < std::abs(pick->s_m - *s_hint)) {
         pick = &c;
       }

@@ -127,3 +127,20 @@ TEST(Geometry, LateralReferenceHasZeroE1OnArcsAndPicksTheNearCrossing) {
   }
   EXPECT_GT(lateral, 390);
 }
+
+TEST(Geometry, HintDoesNotFreezeTheReferenceAtASegmentJoint) {
+  // Driving along a line into an arc with the previous s as hint: s must keep advancing
+  // past the joint (the clamped end of the line is about as close as the arc point).
+  Path path({0, 0, 0}, {{2.0, 0.0}, {kPi * 0.7 * 0.5, -1.0 / 0.7}, {2.0, 0.0}});
+  std::optional<double> hint;
+  double prev = -1.0;
+  for (double s = 1.5; s < 3.5; s += 0.01) {
+    const Pose2 on = path.pose_at(s);
+    const Vec2 off = rotate({0.0, 0.03}, on.theta);  // 3 cm to the left of the path
+    const Projection pr = path.project(on.position() + off, hint);
+    hint = pr.s_m;
+    EXPECT_GT(pr.s_m, prev) << "s stuck at " << pr.s_m << " while driving at " << s;
+    EXPECT_NEAR(pr.s_m, s, 0.05);
+    prev = pr.s_m;
+  }
+}
