@@ -16,8 +16,10 @@ add_custom_command(
   COMMENT "Generating IDL field reflection")
 add_custom_target(cohelm_msgs_reflect DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/msgs_reflect.hpp)
 
+# idlc_generate makes an INTERFACE library whose sources every consumer would compile again;
+# linking it PRIVATE compiles them once, here.
 add_library(cohelm_msgs STATIC)
-target_link_libraries(cohelm_msgs PUBLIC cohelm_msgs_gen CycloneDDS::ddsc)
+target_link_libraries(cohelm_msgs PRIVATE cohelm_msgs_gen PUBLIC CycloneDDS::ddsc)
 target_include_directories(cohelm_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(cohelm_msgs cohelm_msgs_reflect)
 set_target_properties(cohelm_msgs PROPERTIES LINKER_LANGUAGE C POSITION_INDEPENDENT_CODE ON)
