@@ -7,7 +7,6 @@ experiment:
   threads: 2  # [1, 64] 1; trials computed in parallel
   vision_in_loop: true  # true or false; render every frame and run vision on it (false: control sees the true errors)
   time_limit_s: 120  # [1, 3600] s; a trial not at the goal by then ends
-  control_rate_hz: 50  # [10, 500] Hz; control cycle rate
   series_rate_hz: 20  # [1, 100] Hz; time-series rows per second
   jpeg: false  # true or false; encode and decode every frame as JPEG in the lockstep loop, as the live system does (slower)
 services:

@@ -29,7 +29,6 @@ void describe(config::Binder& b, Config& c) {
          "render every frame and run vision on it (false: control sees the true errors)");
   b.num("experiment.time_limit_s", c.lockstep.time_limit_s, 1.0, 3600.0, "s",
         "a trial not at the goal by then ends");
-  b.num("experiment.control_rate_hz", c.lockstep.control_rate_hz, 10.0, 500.0, "Hz", "control cycle rate");
   b.num("experiment.series_rate_hz", c.lockstep.series_rate_hz, 1.0, 100.0, "Hz",
         "time-series rows per second");
   b.flag("experiment.jpeg", c.lockstep.camera.jpeg,
