@@ -1,5 +1,5 @@
 add_subdirectory(geometry)
-foreach(lib config dds runtime scenario)
+foreach(lib config dds runtime scenario stickmap)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
     add_subdirectory(${lib})
   endif()

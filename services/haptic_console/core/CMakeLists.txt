@@ -10,4 +10,4 @@ cohelm_library(haptic_console_core
     arm.cpp
     sim_operator.cpp
     population.cpp
-  PUBLIC_LIBS cohelm_geometry)
+  PUBLIC_LIBS cohelm_geometry cohelm_stickmap)

@@ -1,30 +1,16 @@
 #include "services/haptic_console/core/yaw_map.hpp"
 
-#include <algorithm>
 #include <cmath>
 
+#include "common/stickmap/stick_map.hpp"
 #include "services/haptic_console/core/param_check.hpp"
 
 namespace cohelm::haptic_console {
 
 namespace {
 
-double shape(double x, double r) {
-  if (r <= 0.0) return x;
-  const double m = 1.0 / (1.0 - r);
-  if (x <= r) return m * x * x / (2.0 * r);
-  if (x <= 1.0 - r) return m * (x - 0.5 * r);
-  return 1.0 - m * (1.0 - x) * (1.0 - x) / (2.0 * r);
-}
-
-// The three pieces of shape() meet at y = m r / 2 and y = 1 - m r / 2.
-double shape_inverse(double y, double r) {
-  if (r <= 0.0) return y;
-  const double m = 1.0 / (1.0 - r);
-  const double knee = 0.5 * m * r;
-  if (y <= knee) return std::sqrt(2.0 * r * y / m);
-  if (y <= 1.0 - knee) return y / m + 0.5 * r;
-  return 1.0 - std::sqrt(2.0 * r * (1.0 - y) / m);
+stickmap::StickShape shape_of(const YawMapParams& p) {
+  return {p.omega_max_rad_s, p.phi_max_rad, p.phi_deadband_rad, p.rounding_frac};
 }
 
 }  // namespace
@@ -39,17 +25,11 @@ YawMap::YawMap(const YawMapParams& p) : p_(p) {
 }
 
 double YawMap::omega(double phi_rad) const {
-  if (!std::isfinite(phi_rad)) return 0.0;
-  const double d = p_.phi_deadband_rad;
-  const double x = std::clamp((std::abs(phi_rad) - d) / (p_.phi_max_rad - d), 0.0, 1.0);
-  return std::copysign(p_.omega_max_rad_s * shape(x, p_.rounding_frac), phi_rad);
+  return std::isfinite(phi_rad) ? stickmap::yaw_rate(phi_rad, shape_of(p_)) : 0.0;
 }
 
 double YawMap::phi(double omega_rad_s) const {
-  if (!std::isfinite(omega_rad_s) || omega_rad_s == 0.0) return 0.0;
-  const double y = std::min(std::abs(omega_rad_s) / p_.omega_max_rad_s, 1.0);
-  const double d = p_.phi_deadband_rad;
-  return std::copysign(d + shape_inverse(y, p_.rounding_frac) * (p_.phi_max_rad - d), omega_rad_s);
+  return std::isfinite(omega_rad_s) ? stickmap::stick_angle(omega_rad_s, shape_of(p_)) : 0.0;
 }
 
 }  // namespace cohelm::haptic_console

@@ -1,0 +1,1 @@
+cohelm_library(cohelm_stickmap SOURCES stick_map.cpp)

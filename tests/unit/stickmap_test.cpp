@@ -1,0 +1,40 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/stickmap/stick_map.hpp"
+
+using namespace cohelm::stickmap;
+
+TEST(StickMap, OddMonotoneSaturatingAndInvertible) {
+  for (double r : {0.0, 0.2, 0.5}) {
+    SCOPED_TRACE(r);
+    const StickShape s{0.5, 0.35, 0.02, r};
+    EXPECT_EQ(yaw_rate(0.01, s), 0.0);  // dead band
+    EXPECT_DOUBLE_EQ(yaw_rate(0.35, s), 0.5);
+    EXPECT_DOUBLE_EQ(yaw_rate(1.0, s), 0.5);  // saturates beyond the travel
+    double prev = -1.0;
+    for (double phi = -0.4; phi <= 0.4; phi += 1e-3) {
+      const double h = yaw_rate(phi, s);
+      EXPECT_DOUBLE_EQ(yaw_rate(-phi, s), -h);
+      EXPECT_GE(h, prev - 1e-15);
+      prev = h;
+    }
+    for (double u = -0.499; u <= 0.499; u += 0.007) {
+      if (u == 0.0) continue;
+      EXPECT_NEAR(yaw_rate(stick_angle(u, s), s), u, 1e-12);
+      EXPECT_GT(std::abs(stick_angle(u, s)), s.phi_deadband_rad);
+    }
+    EXPECT_EQ(stick_angle(0.0, s), 0.0);
+    EXPECT_DOUBLE_EQ(stick_angle(9.0, s), 0.35);
+  }
+}
+
+TEST(StickMap, RoundingMakesItC1AtTheDeadBandEdge) {
+  const StickShape s{0.5, 0.35, 0.02, 0.2};
+  const double eps = 1e-7;
+  const double slope_at_edge = (yaw_rate(0.02 + eps, s) - yaw_rate(0.02, s)) / eps;
+  EXPECT_LT(slope_at_edge, 1e-4);  // starts with zero slope
+  const StickShape lin{0.5, 0.35, 0.02, 0.0};
+  EXPECT_NEAR((yaw_rate(0.02 + eps, lin) - yaw_rate(0.02, lin)) / eps, 0.5 / 0.33, 1e-4);
+}
