@@ -27,6 +27,19 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def read_line_raw():
+    """One line from fd 0 without Python's buffering, so that the rest of the input stays
+    for the questionnaire, which runs as a child on the same stdin. None at end of input."""
+    buf = b""
+    while True:
+        c = os.read(0, 1)
+        if not c:
+            return None if not buf else buf.decode(errors="replace")
+        if c == b"\n":
+            return buf.decode(errors="replace")
+        buf += c
+
+
 def read_people(path: Path):
     people = []
     with open(path, newline="") as f:
@@ -144,7 +157,7 @@ def main(argv=None) -> int:
                 label = f" ({person['label']})" if person["label"] else ""
                 print(f"\n=== Participant {p}{label}, trial {order} of 2: {mode}. "
                       "Press Enter when ready (the trial starts at once).", flush=True)
-                if sys.stdin.readline() == "":
+                if read_line_raw() is None:
                     raise SystemExit("live_study: input ended; the study stops here")
                 tdir = run / "trials" / f"p{p}_{mode}"
                 rc = subprocess.call([str(bin_dir / "trial"), "live", "--modes", mode, "--participant", str(p),

@@ -10,12 +10,26 @@ early (nothing written), 2 usage error or the output file exists (without --forc
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "analysis"))
 
 from cohelm_analysis import questionnaire  # noqa: E402
+
+
+class RawStdin:
+    """stdin read one byte at a time: a piped input then stays for whoever reads next (the
+    live study asks the next trial's questions from the same pipe after this process)."""
+
+    def readline(self) -> str:
+        buf = b""
+        while True:
+            c = os.read(0, 1)
+            if not c or c == b"\n":
+                return (buf + c).decode(errors="replace")
+            buf += c
 
 
 def main(argv=None) -> int:
@@ -32,7 +46,7 @@ def main(argv=None) -> int:
         print(f"questionnaire: error: {args.out} exists; pass --force to overwrite", file=sys.stderr)
         return 2
     try:
-        result = questionnaire.run_questionnaire(sys.stdin, sys.stdout, args.seed, args.participant,
+        result = questionnaire.run_questionnaire(RawStdin(), sys.stdout, args.seed, args.participant,
                                                  args.mode)
     except questionnaire.QuestionnaireAborted as e:
         print(f"questionnaire: error: {e}; nothing written", file=sys.stderr)
