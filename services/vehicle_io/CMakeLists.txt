@@ -1,17 +1,12 @@
-foreach(part sim render)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/${part}/CMakeLists.txt)
-    add_subdirectory(core/${part})
-  endif()
-endforeach()
+add_subdirectory(core/sim)
+add_subdirectory(core/render)
 
 # The backends behind backend.hpp; `sim` needs both cores.
-if(TARGET vehicle_io_sim_core AND TARGET vehicle_io_render_core)
-  cohelm_library(vehicle_io_backends
-    SOURCES sim_backend.cpp
-    PUBLIC_LIBS vehicle_io_sim_core vehicle_io_render_core cohelm_scenario cohelm_geometry)
-  # The node as a library too: the trial runner loads vehicle_io.yaml through the same
-  # describe() so a lockstep study simulates the vehicle the live service simulates.
-  cohelm_library(vehicle_io_node SOURCES vehicle_io_node.cpp
-    PUBLIC_LIBS vehicle_io_backends cohelm_runtime cohelm_dds cohelm_config)
-  cohelm_executable(vehicle_io SOURCES main.cpp LIBS vehicle_io_node)
-endif()
+cohelm_library(vehicle_io_backends
+  SOURCES sim_backend.cpp
+  PUBLIC_LIBS vehicle_io_sim_core vehicle_io_render_core cohelm_scenario cohelm_geometry)
+# The node as a library too: the trial runner loads vehicle_io.yaml through the same
+# describe() so a lockstep study simulates the vehicle the live service simulates.
+cohelm_library(vehicle_io_node SOURCES vehicle_io_node.cpp
+  PUBLIC_LIBS vehicle_io_backends cohelm_runtime cohelm_dds cohelm_config)
+cohelm_executable(vehicle_io SOURCES main.cpp LIBS vehicle_io_node)

@@ -4,7 +4,5 @@ target_include_directories(cohelm_test_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cohelm_test_harness PUBLIC Threads::Threads)
 
 foreach(area foundation control vehicle_io vision haptic_console trial)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+  add_subdirectory(${area})
 endforeach()

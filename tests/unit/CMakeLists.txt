@@ -1,9 +1,7 @@
 cohelm_test(unit_geometry SOURCES geometry_test.cpp LIBS cohelm_geometry)
 cohelm_test(unit_stickmap SOURCES stickmap_test.cpp LIBS cohelm_stickmap)
-foreach(area config dds control vehicle_io_sim scenario render vision haptic_console trial recorder analysis deploy)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+foreach(area config control vehicle_io_sim scenario render vision haptic_console trial analysis deploy)
+  add_subdirectory(${area})
 endforeach()
 
 find_program(COHELM_CLANG_FORMAT clang-format)

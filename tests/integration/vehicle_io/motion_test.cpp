@@ -25,14 +25,21 @@ std::size_t count_lines(cohelm::testing::Process& p, const std::string& needle) 
   return n;
 }
 
+// vehicle_io started, with this process collecting truth and state and commanding 0.2 m/s
+// forward at 50 Hz.
+struct Cruising {
+  dds::Participant pp{dds::resolve_domain(std::nullopt)};
+  Collector<Truth> truth{pp, dds::topics::kSimTruth};
+  Collector<State> state{pp, dds::topics::kVehicleState};
+  std::unique_ptr<cohelm::testing::Process> vio{start_vehicle_io()};
+  CommandStream cmd{pp};
+};
+
 }  // namespace
 
 TEST(VehicleIoMotion, ForwardCommandMovesTruthAtThatSpeed) {
-  dds::Participant pp(dds::resolve_domain(std::nullopt));
-  Collector<Truth> truth(pp, dds::topics::kSimTruth);
-  Collector<State> state(pp, dds::topics::kVehicleState);
-  auto vio = start_vehicle_io();
-  CommandStream cmd(pp);
+  Cruising rig;
+  auto& [pp, truth, state, vio, cmd] = rig;
   ASSERT_TRUE(cmd.wait_matched(10.0));
   cmd.set(0.2);
   cmd.start();
@@ -103,11 +110,8 @@ TEST(VehicleIoMotion, RateFactorRunsTheSimulationFaster) {
 }
 
 TEST(VehicleIoMotion, NonFiniteAndHugeCommandsAreDroppedAndMotionIsUnaffected) {
-  dds::Participant pp(dds::resolve_domain(std::nullopt));
-  Collector<Truth> truth(pp, dds::topics::kSimTruth);
-  Collector<State> state(pp, dds::topics::kVehicleState);
-  auto vio = start_vehicle_io();
-  CommandStream cmd(pp);
+  Cruising rig;
+  auto& [pp, truth, state, vio, cmd] = rig;
   ASSERT_TRUE(cmd.wait_matched(10.0));
   cmd.set(0.2);
   cmd.start();
