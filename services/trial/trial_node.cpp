@@ -127,6 +127,7 @@ LockstepConfig lockstep_config(const Config& cfg) {
       service_config(cfg.haptic_console_config, "haptic_console"), {}, &haptic_console::describe);
   haptic_console::validate(hc_cfg);
   lc.console = hc_cfg.console;
+  lc.operator_base = hc_cfg.op;
   // The console's yaw map must be control's h, or the operator would aim the stick at a
   // different yaw rate than the vehicle then turns with.
   const auto& y = lc.console.yaw;
@@ -149,10 +150,8 @@ int run_experiment(runtime::Context& ctx, const Config& cfg_in, const Options& o
   const scenario::Scenario sc = scenario::load_scenario(file);
   const auto seed = static_cast<std::uint64_t>(cfg.seed);
   const auto schedule = crossover_schedule(cfg.participants, seed);
-  const auto hc_cfg = config::load<haptic_console::Config>(
-      service_config(cfg.haptic_console_config, "haptic_console"), {}, &haptic_console::describe);
-  const auto population =
-      haptic_console::draw_population({}, seed, static_cast<std::size_t>(cfg.participants), hc_cfg.op);
+  const auto population = haptic_console::draw_population(
+      {}, seed, static_cast<std::size_t>(cfg.participants), cfg.lockstep.operator_base);
   std::unique_ptr<vehicle_io::SurfaceRenderer> renderer;
   if (cfg.lockstep.vision_in_loop)
     renderer =

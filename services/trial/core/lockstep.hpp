@@ -49,6 +49,8 @@ struct CameraSetup {
 struct LockstepConfig {
   control::ControlParams control{};
   haptic_console::ConsoleParams console{};
+  /// The simulated participants' parameters before the population draw (operator.*).
+  haptic_console::OperatorParams operator_base{};
   vehicle_io::sim::SimVehicleParams vehicle{};
   vehicle_io::sim::CommandGateParams gate{};
   vehicle_io::RenderOptions render{};
