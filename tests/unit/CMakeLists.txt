@@ -4,7 +4,7 @@ foreach(area config control vehicle_io_sim scenario render vision haptic_console
   add_subdirectory(${area})
 endforeach()
 
+# The format check always exists: without clang-format it fails and says what to install
+# (a missing tool must not silently drop a test).
 find_program(COHELM_CLANG_FORMAT clang-format)
-if(COHELM_CLANG_FORMAT)
-  add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
-endif()
+add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)

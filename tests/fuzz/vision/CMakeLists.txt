@@ -14,10 +14,14 @@ if(COHELM_CLANGXX)
 endif()
 
 # The libFuzzer run itself, bounded (30 s of fuzzing after the clang build), in CTest and so
-# in CI: any crash, leak or sanitizer report fails it.
+# in CI: any crash, leak or sanitizer report fails it. Without clang the test still exists and
+# fails naming the package (clang is in deploy/debian-packages.txt), rather than vanishing.
 if(COHELM_CLANGXX)
   add_test(NAME fuzz_vision_libfuzzer
     COMMAND ${CMAKE_COMMAND} -E env CXX=${COHELM_CLANGXX} WORK=${PROJECT_BINARY_DIR}/fuzz_vision_work
       bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 30)
-  set_tests_properties(fuzz_vision_libfuzzer PROPERTIES TIMEOUT 400 LABELS fuzz)
+else()
+  add_test(NAME fuzz_vision_libfuzzer
+    COMMAND bash -c "echo 'clang++ not found: install the Debian package clang (deploy/debian-packages.txt)'; exit 1")
 endif()
+set_tests_properties(fuzz_vision_libfuzzer PROPERTIES TIMEOUT 400 LABELS fuzz)

@@ -7,12 +7,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <thread>
 
 #include "services/haptic_console/display.hpp"
 #include "tests/integration/haptic_console/console_bus.hpp"
@@ -136,9 +138,12 @@ TEST(HapticConsoleDisplay, TheWindowShowsTheCameraImagePathOverlayAndGuidanceBar
   cv::imencode(".jpg", src, jpeg, {cv::IMWRITE_JPEG_QUALITY, 92});
   const cv::Mat sent = cv::imdecode(jpeg, cv::IMREAD_COLOR);  // what the console can show
 
-  const double t_end = now_s() + 3.0;
+  // The bus keeps flowing until the screenshot is taken: on a loaded machine `import` can
+  // take longer than the guidance staleness timeout, and a stopped stream would then show
+  // "stale" (found when the suite ran beside four builds).
+  std::atomic<bool> publishing{true};
   std::uint32_t seq = 0;
-  while (now_s() < t_end) {
+  auto publish_once = [&] {
     cohelm_camera_CameraImage img{};
     img.stamp_ns = dds::now_ns();
     img.seq = ++seq;
@@ -180,8 +185,22 @@ TEST(HapticConsoleDisplay, TheWindowShowsTheCameraImagePathOverlayAndGuidanceBar
     g.active = true;
     g.blend = 1.0;
     guidance_w.write(g);
-    std::this_thread::sleep_for(std::chrono::milliseconds(33));
-  }
+  };
+  std::thread publisher([&] {
+    while (publishing.load()) {
+      publish_once();
+      std::this_thread::sleep_for(std::chrono::milliseconds(33));
+    }
+  });
+  struct Join {
+    std::atomic<bool>& flag;
+    std::thread& t;
+    ~Join() {
+      flag.store(false);
+      if (t.joinable()) t.join();
+    }
+  } join{publishing, publisher};
+  std::this_thread::sleep_for(std::chrono::seconds(3));
   const std::string shot =
       (std::filesystem::temp_directory_path() / ("cohelm_display_" + std::to_string(getpid()) + ".png"))
           .string();
