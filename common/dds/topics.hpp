@@ -14,6 +14,7 @@ class Binder;
 namespace cohelm::dds::topics {
 
 inline constexpr std::string_view kCameraImage = "camera/image";
+inline constexpr std::string_view kCameraFeedback = "camera/feedback";
 inline constexpr std::string_view kVehicleState = "vehicle/state";
 inline constexpr std::string_view kVisionPath = "vision/path";
 inline constexpr std::string_view kOperatorInput = "operator/input";
@@ -27,6 +28,7 @@ inline constexpr std::string_view kTrialEvent = "trial/event";
 /// The topic names a service uses; defaults above.
 struct Names {
   std::string camera_image{kCameraImage};
+  std::string camera_feedback{kCameraFeedback};
   std::string vehicle_state{kVehicleState};
   std::string vision_path{kVisionPath};
   std::string operator_input{kOperatorInput};

@@ -11,6 +11,7 @@ dds:
   reliable_max_blocking_s: 0.05  # [0.001, 1] s; longest a reliable write may block on a full history
 topics:
   camera_image: "camera/image"  # any text; DDS topic name
+  camera_feedback: "camera/feedback"  # any text; DDS topic name
   vehicle_state: "vehicle/state"  # any text; DDS topic name
   vision_path: "vision/path"  # any text; DDS topic name
   operator_input: "operator/input"  # any text; DDS topic name

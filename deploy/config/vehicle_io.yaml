@@ -77,12 +77,24 @@ rates:
   camera_hz: 30  # [1, 120] Hz; camera/image publication, on its own thread
   camera_nice: 5  # [0, 19] 1; nice increment of the camera thread, so that the control step wins the CPU on a busy machine
   stats_period_s: 30  # [0, 3600] s; loop statistics log line (0: never)
+video:
+  adaptive: true  # true or false; fit camera/image to the link: frame rate, then JPEG quality, follow the budget and camera/feedback
+  max_kbit_s: 20000  # [50, 1e+06] kbit/s; budget ceiling: the link's share for video
+  min_kbit_s: 150  # [10, 1e+06] kbit/s; budget floor
+  start_kbit_s: 20000  # [10, 1e+06] kbit/s; budget at start, grown while delivery is clean (on a narrow tether start lower: flooding the link at once starves discovery)
+  loss_threshold_frac: 0.8  # [0.05, 0.99] 1; delivered fraction of the frames below this: back off
+  recover_threshold_frac: 0.95  # [0.1, 1] 1; delivered fraction at or above this: the budget grows
+  decrease_factor: 0.7  # [0.1, 0.95] 1; multiplicative back-off of the budget
+  increase_kbit_s_per_s: 300  # [0, 100000] kbit/s per s; growth of the budget while delivery is clean
+  feedback_timeout_s: 2  # [0.1, 60] s; no camera/feedback for this long: the budget holds (no growth)
+  probe_interval_s: 20  # [0, 600] s; after a back-off the budget grows only to 95 % of the rate that failed, for this long
 dds:
   command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it
   command_lease_s: 0.5  # [0.05, 30] s; liveliness lease of the command profile: a killed writer is declared not alive after it
   reliable_max_blocking_s: 0.05  # [0.001, 1] s; longest a reliable write may block on a full history
 topics:
   camera_image: "camera/image"  # any text; DDS topic name
+  camera_feedback: "camera/feedback"  # any text; DDS topic name
   vehicle_state: "vehicle/state"  # any text; DDS topic name
   vision_path: "vision/path"  # any text; DDS topic name
   operator_input: "operator/input"  # any text; DDS topic name

@@ -6,6 +6,7 @@ vision:
   state_timeout_s: 0.5  # [0.02, 10] s; vehicle/state received longer ago than this: camera distance unknown, frames report NO_CAMERA_DISTANCE
   frame_timeout_s: 1  # [0.1, 60] s; no camera frame for this long: one warning, and one line when frames return
   fault_log_quiet_s: 1  # [0.05, 600] s; a fault kind (bad frame, exception, bad input) is logged once per burst; a burst ends after this long without it (every one is counted)
+  feedback_period_s: 0.5  # [0, 10] s; period of camera/feedback (what arrived of camera/image, for the sender's rate); 0 = never
   stats_period_s: 30  # [0, 3600] s; period of the statistics log line; 0 = never (totals are logged at shutdown)
   tape_width_from_mission: true  # true or false; use mission/path's tape_width_m (when within tape.tape_width_m's range) instead of tape.tape_width_m
 limits:
@@ -57,6 +58,7 @@ dds:
   reliable_max_blocking_s: 0.05  # [0.001, 1] s; longest a reliable write may block on a full history
 topics:
   camera_image: "camera/image"  # any text; DDS topic name
+  camera_feedback: "camera/feedback"  # any text; DDS topic name
   vehicle_state: "vehicle/state"  # any text; DDS topic name
   vision_path: "vision/path"  # any text; DDS topic name
   operator_input: "operator/input"  # any text; DDS topic name

@@ -1,5 +1,6 @@
 add_subdirectory(core/sim)
 add_subdirectory(core/render)
+add_subdirectory(core/video)
 
 # The backends behind backend.hpp; `sim` needs both cores.
 cohelm_library(vehicle_io_backends
@@ -8,5 +9,5 @@ cohelm_library(vehicle_io_backends
 # The node as a library too: the trial runner loads vehicle_io.yaml through the same
 # describe() so a lockstep study simulates the vehicle the live service simulates.
 cohelm_library(vehicle_io_node SOURCES vehicle_io_node.cpp
-  PUBLIC_LIBS vehicle_io_backends cohelm_runtime cohelm_dds cohelm_config)
+  PUBLIC_LIBS vehicle_io_backends vehicle_io_video_core cohelm_runtime cohelm_dds cohelm_config)
 cohelm_executable(vehicle_io SOURCES main.cpp LIBS vehicle_io_node)

@@ -83,6 +83,9 @@ class CameraSource {
   /// it failed (counted in errors()). Never throws.
   virtual bool grab(CameraFrame& out) = 0;
   virtual uint64_t errors() const = 0;
+  /// Asks for this JPEG quality (1..100) from the next frame on; false when the source
+  /// cannot change it (its frames come encoded). Camera thread only, like grab().
+  virtual bool set_jpeg_quality(int /*quality*/) { return false; }
 };
 
 class Backend {

@@ -47,6 +47,10 @@ class SimCamera final : public CameraSource {
 
   bool grab(CameraFrame& out) override;
   uint64_t errors() const override { return errors_; }
+  bool set_jpeg_quality(int quality) override {
+    jpeg_quality_ = quality < 1 ? 1 : (quality > 100 ? 100 : quality);
+    return true;
+  }
 
   /// Called by the backend after each step: what the camera sees from, and when.
   void update(const geometry::Pose2& pose, double camera_distance_m, int64_t stamp_ns);
@@ -59,7 +63,7 @@ class SimCamera final : public CameraSource {
   };
 
   SurfaceRenderer renderer_;
-  int jpeg_quality_;
+  int jpeg_quality_;  // camera thread only
   std::uint64_t noise_seed_;
   std::mutex m_;
   std::optional<Snapshot> snap_;  // guarded by m_

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/dds/json.hpp"
 #include "common/dds/typed.hpp"
 #include "common/scenario/scenario.hpp"
 
@@ -142,6 +143,29 @@ void describe(config::Binder& b, Config& c) {
   b.num("rates.stats_period_s", c.rates.stats_period_s, 0.0, 3600.0, "s",
         "loop statistics log line (0: never)");
 
+  video::BudgetParams& vb = c.video;
+  b.flag(
+      "video.adaptive", vb.adaptive,
+      "fit camera/image to the link: frame rate, then JPEG quality, follow the budget and camera/feedback");
+  b.num("video.max_kbit_s", vb.max_kbit_s, 50.0, 1.0e6, "kbit/s",
+        "budget ceiling: the link's share for video");
+  b.num("video.min_kbit_s", vb.min_kbit_s, 10.0, 1.0e6, "kbit/s", "budget floor");
+  b.num(
+      "video.start_kbit_s", vb.start_kbit_s, 10.0, 1.0e6, "kbit/s",
+      "budget at start, grown while delivery is clean (on a narrow tether start lower: flooding the link at "
+      "once starves discovery)");
+  b.num("video.loss_threshold_frac", vb.loss_threshold_frac, 0.05, 0.99, "1",
+        "delivered fraction of the frames below this: back off");
+  b.num("video.recover_threshold_frac", vb.recover_threshold_frac, 0.1, 1.0, "1",
+        "delivered fraction at or above this: the budget grows");
+  b.num("video.decrease_factor", vb.decrease_factor, 0.1, 0.95, "1", "multiplicative back-off of the budget");
+  b.num("video.increase_kbit_s_per_s", vb.increase_kbit_s_per_s, 0.0, 1.0e5, "kbit/s per s",
+        "growth of the budget while delivery is clean");
+  b.num("video.feedback_timeout_s", vb.feedback_timeout_s, 0.1, 60.0, "s",
+        "no camera/feedback for this long: the budget holds (no growth)");
+  b.num("video.probe_interval_s", vb.probe_interval_s, 0.0, 600.0, "s",
+        "after a back-off the budget grows only to 95 % of the rate that failed, for this long");
+
   dds::describe(b, c.qos);
   dds::topics::describe(b, c.topics);
 }
@@ -167,6 +191,7 @@ using Command = cohelm_control_VelocityCommand;
 using State = cohelm_vehicle_VehicleState;
 using Truth = cohelm_sim_SimTruth;
 using Image = cohelm_camera_CameraImage;
+using Feedback = cohelm_camera_CameraFeedback;
 using PathMap = cohelm_mission_PathMap;
 using TrialEvent = cohelm_mission_TrialEvent;
 
@@ -249,9 +274,13 @@ class Node {
     if (be_.has_truth())
       truth_w_ = std::make_unique<dds::Writer<Truth>>(ctx.participant(), cfg.topics.sim_truth,
                                                       profile_of(dds::topics::kSimTruth), cfg.qos);
-    if (be_.camera() != nullptr)
+    if (be_.camera() != nullptr) {
       image_w_ = std::make_unique<dds::Writer<Image>>(ctx.participant(), cfg.topics.camera_image,
                                                       profile_of(dds::topics::kCameraImage), cfg.qos);
+      feedback_r_ =
+          std::make_unique<dds::Reader<Feedback>>(ctx.participant(), cfg.topics.camera_feedback,
+                                                  profile_of(dds::topics::kCameraFeedback), cfg.qos, true, 8);
+    }
   }
 
   ~Node() {
@@ -514,9 +543,30 @@ class Node {
         setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), cfg_.rates.camera_nice) != 0)
       ctx_.log().warn("camera thread: could not lower its priority: {}", std::strerror(errno));
     runtime::RateLoop loop(cfg_.rates.camera_hz);
+    video::BudgetParams bp = cfg_.video;
+    bp.ladder = video::default_ladder(cfg_.rates.camera_hz);
+    // A quality-85 frame of the rendered pool is about 0.06 bytes a pixel (18 KB at 640x480).
+    bp.initial_frame_bytes = 0.06 * cfg_.camera_width_px * cfg_.camera_height_px;
+    for (auto& l : bp.ladder) l.quality = std::min(l.quality, cfg_.sim.jpeg_quality);
+    video::VideoBudget budget(bp);
+    const bool adaptive = cfg_.video.adaptive && cam.set_jpeg_quality(budget.current().quality);
+    if (cfg_.video.adaptive && !adaptive)
+      ctx_.log().warn("video: this camera cannot change its encoding; only the frame rate adapts");
+    double next_publish_s = 0.0;
     CameraFrame f;
     bool failing = false;
     while (loop.next(ctx_) && !stop_camera_.load()) {
+      const double now_s = runtime::mono_s();
+      if (cfg_.video.adaptive && fit_video(budget, cam, adaptive, now_s)) {
+        const auto& l = budget.current();
+        ctx_.log().info(
+            "video: {:.0f} Hz, JPEG quality {} (budget {:.0f} kbit/s, {:.0f} % of the frames delivered)",
+            l.fps, l.quality, budget.budget_kbit_s(), 100.0 * budget.delivered_frac());
+      }
+      // Frames beyond the level's rate are not rendered at all (the seq stays contiguous
+      // over the frames sent, so the receiver's gaps are losses on the link).
+      if (now_s + 0.25 * loop.period_s() < next_publish_s) continue;
+      next_publish_s = std::max(next_publish_s + 1.0 / budget.current().fps, now_s - loop.period_s());
       if (!cam.grab(f)) {
         // No frame yet is not a failure; a rising error count is, logged once per run of them.
         const uint64_t e = cam.errors();
@@ -543,10 +593,27 @@ class Node {
       im.offset_xi_m = f.model.offset_body_m.x;
       im.offset_eta_m = f.model.offset_body_m.y;
       borrow(im.data, f.bytes);
-      if (image_w_->write(im)) frames_.fetch_add(1);
+      if (image_w_->write(im)) {
+        frames_.fetch_add(1);
+        budget.on_sent(now_s, f.seq, f.bytes.size(), budget.level());
+      }
       camera_work_max_ms_.store(std::max(camera_work_max_ms_.load(), loop.stats().work_max_ms));
       loop.stats().reset_window();
     }
+  }
+
+  // Feeds the receiver's reports to the budget; true when the level changed (and the
+  // camera was told its new quality).
+  bool fit_video(video::VideoBudget& budget, CameraSource& cam, bool set_quality, double now_s) {
+    bool changed = false;
+    feedback_r_->take_each([&](const Feedback& fb, const dds_sample_info_t&) {
+      if (!dds::all_finite(fb) || !(fb.window_s > 0.0) || fb.window_s > 60.0) return;
+      changed |= budget.on_feedback(
+          now_s, {fb.first_seq, fb.last_seq, fb.frames_received, fb.bytes_received, fb.window_s});
+    });
+    changed |= budget.tick(now_s);
+    if (changed && set_quality) cam.set_jpeg_quality(budget.current().quality);
+    return changed;
   }
 
   void log_stats(const runtime::CycleStats& st, double realtime) {
@@ -569,7 +636,9 @@ class Node {
   dds::Writer<State> state_w_;
   dds::Writer<PathMap> mission_w_;
   std::unique_ptr<dds::Writer<Truth>> truth_w_;
-  std::unique_ptr<dds::Writer<Image>> image_w_;  // written by the camera thread only
+  std::unique_ptr<dds::Writer<Image>> image_w_;
+  std::unique_ptr<dds::Reader<Feedback>>
+      feedback_r_;  // camera thread only  // written by the camera thread only
 
   double depth_target_m_{-1.0};
   uint32_t applied_base_{0};
@@ -605,6 +674,11 @@ void check_consistent(const Config& c, double rate_factor) {
          " m) so the camera stays under water");
   if (c.sim.start_depth_m < shallowest)
     fail("sim.start_depth_m: must be >= camera.mount_height_m + 0.05 (" + std::to_string(shallowest) + " m)");
+  try {
+    video::validate(c.video);
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("video.") + e.what());
+  }
 }
 
 }  // namespace

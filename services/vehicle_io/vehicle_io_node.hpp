@@ -18,6 +18,7 @@
 #include "common/dds/topics.hpp"
 #include "common/runtime/runtime.hpp"
 #include "services/vehicle_io/core/sim/command_gate.hpp"
+#include "services/vehicle_io/core/video/video_budget.hpp"
 #include "services/vehicle_io/sim_backend.hpp"
 
 namespace cohelm::vehicle_io {
@@ -56,6 +57,10 @@ struct Config {
   sim::CommandGateParams gate{};
   DepthLimits depth{};
   Rates rates{};
+  /// camera/image fitted to the link (keys video.*): rate and quality from the budget and
+  /// the receiver's camera/feedback; the ladder is built from rates.camera_hz and
+  /// sim.jpeg_quality's cap.
+  video::BudgetParams video{};
   dds::QosConfig qos{};
   dds::topics::Names topics{};
 };

@@ -38,6 +38,8 @@ void describe(config::Binder& b, Config& c) {
   b.num("vision.fault_log_quiet_s", n.fault_log_quiet_s, 0.05, 600.0, "s",
         "a fault kind (bad frame, exception, bad input) is logged once per burst; a burst ends after this "
         "long without it (every one is counted)");
+  b.num("vision.feedback_period_s", n.feedback_period_s, 0.0, 10.0, "s",
+        "period of camera/feedback (what arrived of camera/image, for the sender's rate); 0 = never");
   b.num("vision.stats_period_s", n.stats_period_s, 0.0, 3600.0, "s",
         "period of the statistics log line; 0 = never (totals are logged at shutdown)");
   b.flag(
@@ -142,6 +144,7 @@ VisionConfig core_config(const Config& c) {
 namespace {
 
 using ImageMsg = cohelm_camera_CameraImage;
+using FeedbackMsg = cohelm_camera_CameraFeedback;
 using PathMsg = cohelm_perception_PathObservation;
 using StateMsg = cohelm_vehicle_VehicleState;
 using MissionMsg = cohelm_mission_PathMap;
@@ -219,6 +222,10 @@ class VisionNode {
         mission_r_(ctx.participant(), cfg.topics.mission_path, dds::Profile::Latched, cfg.qos),
         event_r_(ctx.participant(), cfg.topics.trial_event, dds::Profile::Latched, cfg.qos),
         path_w_(ctx.participant(), cfg.topics.vision_path, dds::Profile::Command, cfg.qos),
+        // Counts every frame that arrives, also those the pipeline skips because it is busy:
+        // the sender must learn what the link delivers, not what this CPU keeps up with.
+        arrivals_r_(ctx.participant(), cfg.topics.camera_image, dds::Profile::Sensor, cfg.qos, true, 32),
+        feedback_w_(ctx.participant(), cfg.topics.camera_feedback, dds::Profile::Sensor, cfg.qos),
         ws_(ctx.participant()),
         prev_drain_ns_(runtime::mono_ns()) {
     ws_.attach(image_r_.data_condition(), kFrameCookie);
@@ -236,6 +243,8 @@ class VisionNode {
     const double start_s = runtime::mono_s();
     last_frame_s_ = start_s;
     next_stats_s_ = start_s + cfg_.node.stats_period_s;
+    next_feedback_s_ = start_s + cfg_.node.feedback_period_s;
+    feedback_start_ns_ = dds::now_ns();
     // Wake at least this often to notice a missing camera and to log statistics.
     const auto wake = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(std::min(0.25, 0.5 * cfg_.node.frame_timeout_s)));
@@ -251,6 +260,13 @@ class VisionNode {
       if (image_r_.take_latest(frame_, &si)) {
         const std::int64_t recv_wall_ns = dds::now_ns();
         on_frame(frame_.get(), si.publication_handle, runtime::mono_ns(), recv_wall_ns);
+      }
+      count_arrivals();
+      if (cfg_.node.feedback_period_s > 0.0 && runtime::mono_s() >= next_feedback_s_) {
+        publish_feedback();
+        next_feedback_s_ += cfg_.node.feedback_period_s;
+        if (next_feedback_s_ < runtime::mono_s())
+          next_feedback_s_ = runtime::mono_s() + cfg_.node.feedback_period_s;
       }
       watch_camera(runtime::mono_s());
       flush_status(runtime::mono_s());
@@ -272,6 +288,44 @@ class VisionNode {
   static constexpr dds_attach_t kInputCookie = 2;
   static constexpr dds_attach_t kStopCookie = 3;
   static constexpr std::size_t kMaxWriters = 16;
+
+  struct Arrivals {
+    std::uint32_t first_seq{0};
+    std::uint32_t last_seq{0};
+    std::uint32_t frames{0};
+    std::uint64_t bytes{0};
+  };
+
+  void count_arrivals() {
+    arrivals_r_.take_each([&](const ImageMsg& im, const dds_sample_info_t& si) {
+      Arrivals& a = arrivals_[si.publication_handle];
+      if (a.frames == 0 || im.seq < a.first_seq) a.first_seq = im.seq;
+      if (a.frames == 0 || im.seq > a.last_seq) a.last_seq = im.seq;
+      ++a.frames;
+      a.bytes += im.data._length;
+    });
+  }
+
+  // One report per window, of the camera writer that delivered most (there is one in a
+  // field run; a second is a fault or a test); frames_received 0 when nothing arrived, so
+  // that a sender whose every frame is lost on the link learns it too.
+  void publish_feedback() {
+    const std::int64_t now = dds::now_ns();
+    FeedbackMsg fb{};
+    fb.stamp_ns = now;
+    fb.window_s = static_cast<double>(now - feedback_start_ns_) * 1e-9;
+    for (const auto& [handle, a] : arrivals_) {
+      if (a.frames > fb.frames_received) {
+        fb.first_seq = a.first_seq;
+        fb.last_seq = a.last_seq;
+        fb.frames_received = a.frames;
+        fb.bytes_received = a.bytes;
+      }
+    }
+    if (fb.window_s > 0.0) feedback_w_.write(fb);
+    arrivals_.clear();
+    feedback_start_ns_ = now;
+  }
 
   // recv_ns: the previous drain's time, a lower bound of when every sample taken now
   // arrived, so a state sample's age is never underestimated.
@@ -516,6 +570,11 @@ class VisionNode {
   dds::Reader<MissionMsg> mission_r_;
   dds::Reader<EventMsg> event_r_;
   dds::Writer<PathMsg> path_w_;
+  dds::Reader<ImageMsg> arrivals_r_;
+  dds::Writer<FeedbackMsg> feedback_w_;
+  std::map<dds_instance_handle_t, Arrivals> arrivals_;  // per camera writer, this window
+  double next_feedback_s_{0.0};
+  std::int64_t feedback_start_ns_{0};
   dds::WaitSet ws_;
   dds::Owned<ImageMsg> frame_;
   std::int64_t prev_drain_ns_;

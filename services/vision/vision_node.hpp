@@ -53,6 +53,9 @@ struct NodeParams {
   /// Period of the statistics log line (frames, skipped, bad, processing and latency).
   /// Default 30, range [0, 3600], s; 0 = never (the totals are logged at shutdown anyway).
   double stats_period_s{30.0};
+  /// Period of camera/feedback (what arrived of camera/image: the sender fits its stream to
+  /// it). Default 0.5, range [0, 10], s; 0 = never (the sender then keeps its budget).
+  double feedback_period_s{0.5};
   /// Take tape.tape_width_m from mission/path's tape_width_m when it lies in the key's range
   /// (else keep the configured value and warn). Default true.
   bool tape_width_from_mission{true};

@@ -1,0 +1,154 @@
+// tether_probe: what one side of the tether receives, for the field harness (tether.py).
+// Subscribes to the topics named on the command line, stamps every sample at arrival with
+// CLOCK_REALTIME (the harness runs both sides on one machine, so robot and surface share
+// the clock and receive - stamp is a one-way latency), and writes one JSON document on
+// SIGTERM/SIGINT or after --duration:
+//   command: latency_ms of every control/command (arrival - stamp_ns), arrival_ns, deadline
+//            misses seen by a reader with the command profile's deadline;
+//   state:   failsafe transitions [arrival_ns, failsafe, reason] of vehicle/state;
+//   camera:  arrival_ns and bytes of every camera/image, seq gaps;
+//   path:    arrival_ns of every vision/path and whether it was valid.
+// Not a service: no config file, stops by itself.
+#include <dds/dds.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "camera.h"
+#include "common/dds/participant.hpp"
+#include "common/dds/qos.hpp"
+#include "common/dds/topics.hpp"
+#include "common/dds/typed.hpp"
+#include "common/runtime/runtime.hpp"
+#include "control.h"
+#include "perception.h"
+#include "vehicle.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace dds = cohelm::dds;
+  CLI::App app{"tether_probe: records arrival times of cohelm topics (field harness)"};
+  std::optional<int> domain;
+  double duration_s = 600.0;
+  std::vector<std::string> topics;
+  std::string out_path;
+  app.add_option("--domain", domain, "DDS domain (default $COHELM_DOMAIN)");
+  app.add_option("--duration", duration_s, "stop after this long, s")->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--topics", topics, "command, state, camera, path")->delimiter(',')->required();
+  app.add_option("--out", out_path, "JSON file (default stdout)");
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  auto want = [&](const std::string& t) {
+    for (const auto& x : topics)
+      if (x == t) return true;
+    return false;
+  };
+
+  try {
+    dds::Participant pp(dds::resolve_domain(domain));
+    const dds::QosConfig qos{};
+    std::optional<dds::Reader<cohelm_control_VelocityCommand>> cmd;
+    std::optional<dds::Reader<cohelm_vehicle_VehicleState>> state;
+    std::optional<dds::Reader<cohelm_camera_CameraImage>> camera;
+    std::optional<dds::Reader<cohelm_perception_PathObservation>> path;
+    if (want("command"))
+      cmd.emplace(pp, std::string(dds::topics::kControlCommand), dds::Profile::Command, qos);
+    if (want("state")) state.emplace(pp, std::string(dds::topics::kVehicleState), dds::Profile::Sensor, qos);
+    if (want("camera"))
+      camera.emplace(pp, std::string(dds::topics::kCameraImage), dds::Profile::Sensor, qos, true, 4);
+    if (want("path"))
+      path.emplace(pp, std::string(dds::topics::kVisionPath), dds::Profile::Command, qos, true, 8);
+
+    nlohmann::json j;
+    j["topics"] = topics;
+    std::vector<double> lat_ms;
+    std::vector<int64_t> cmd_arrival;
+    uint64_t deadline_missed = 0;
+    nlohmann::json failsafe = nlohmann::json::array();
+    std::optional<bool> last_failsafe;
+    std::vector<int64_t> cam_arrival;
+    std::vector<uint32_t> cam_bytes;
+    uint64_t cam_gaps = 0;
+    std::optional<uint32_t> cam_last_seq;
+    std::vector<int64_t> path_arrival;
+    std::vector<int> path_valid;
+
+    std::cout << "tether_probe ready" << std::endl;
+    const auto t_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
+    while (!g_stop.load() && std::chrono::steady_clock::now() < t_end) {
+      // Block on the latency-critical stream; the others are drained every wake-up (2 ms at most).
+      if (cmd)
+        cmd->wait(std::chrono::milliseconds(2));
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      if (cmd) {
+        cmd->take_each([&](const cohelm_control_VelocityCommand& c, const dds_sample_info_t&) {
+          const int64_t now = dds::now_ns();
+          lat_ms.push_back(static_cast<double>(now - c.stamp_ns) * 1e-6);
+          cmd_arrival.push_back(now);
+        });
+        deadline_missed += cmd->poll_events().deadline_missed_change;
+      }
+      if (state) {
+        state->take_each([&](const cohelm_vehicle_VehicleState& s, const dds_sample_info_t&) {
+          if (!last_failsafe || *last_failsafe != s.failsafe) {
+            failsafe.push_back({dds::now_ns(), s.failsafe, static_cast<int>(s.failsafe_reason)});
+            last_failsafe = s.failsafe;
+          }
+        });
+      }
+      if (camera) {
+        camera->take_each([&](const cohelm_camera_CameraImage& im, const dds_sample_info_t&) {
+          cam_arrival.push_back(dds::now_ns());
+          cam_bytes.push_back(im.data._length);
+          if (cam_last_seq && im.seq > *cam_last_seq + 1) cam_gaps += im.seq - *cam_last_seq - 1;
+          cam_last_seq = im.seq;
+        });
+      }
+      if (path) {
+        path->take_each([&](const cohelm_perception_PathObservation& o, const dds_sample_info_t&) {
+          path_arrival.push_back(dds::now_ns());
+          path_valid.push_back(o.valid ? 1 : 0);
+        });
+      }
+    }
+    if (cmd)
+      j["command"] = {
+          {"latency_ms", lat_ms}, {"arrival_ns", cmd_arrival}, {"deadline_missed", deadline_missed}};
+    if (state) j["state"] = {{"failsafe", failsafe}};
+    if (camera) j["camera"] = {{"arrival_ns", cam_arrival}, {"bytes", cam_bytes}, {"seq_gaps", cam_gaps}};
+    if (path) j["path"] = {{"arrival_ns", path_arrival}, {"valid", path_valid}};
+    if (out_path.empty()) {
+      std::cout << j.dump() << std::endl;
+    } else {
+      std::ofstream f(out_path);
+      f << j.dump() << "\n";
+      if (!f) {
+        std::cerr << "tether_probe: cannot write " << out_path << "\n";
+        return 1;
+      }
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tether_probe: " << e.what() << "\n";
+    return 1;
+  }
+}

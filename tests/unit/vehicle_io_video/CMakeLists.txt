@@ -1,0 +1,1 @@
+cohelm_test(unit_vehicle_io_video SOURCES video_budget_test.cpp LIBS vehicle_io_video_core TIMEOUT 60)
