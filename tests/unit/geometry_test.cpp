@@ -99,6 +99,34 @@ TEST(Geometry, CameraLooksUpSoLeftIsImageRight) {
   EXPECT_GT(img_orient, 0.0);
 }
 
+// Absolute geometry, pinned with numbers worked out by hand rather than through
+// CameraModel (every other test projects and unprojects through the same model, so a
+// consistent scale error there would cancel).
+TEST(Geometry, CameraIntrinsicsAndAKnownPointAtAKnownPixel) {
+  // The live camera: 640 x 480, horizontal field of view 80 deg, square pixels.
+  // fx = (640 / 2) / tan(40 deg) = 320 / 0.839099631 = 381.36115 px; the image centre is
+  // the middle of pixels 0..639 and 0..479.
+  const CameraModel cam = CameraModel::from_fov(640, 480, 80.0 * kPi / 180.0, {0.1, 0.0});
+  EXPECT_NEAR(cam.fx_px, 381.36115, 1e-5);
+  EXPECT_NEAR(cam.fy_px, 381.36115, 1e-5);
+  EXPECT_DOUBLE_EQ(cam.cx_px, 319.5);
+  EXPECT_DOUBLE_EQ(cam.cy_px, 239.5);
+  // Vehicle at (2, 1) heading +y (90 deg), optical centre 0.1 m ahead of the origin, the
+  // surface 0.7 m above the camera. The world point (1.9, 1.25) is 0.25 m ahead and 0.1 m
+  // to the left of the origin, so 0.15 m ahead of and 0.1 m left of the optical centre.
+  // Looking up, left is image right and ahead is image up:
+  //   u = 319.5 + 381.36115 * 0.10 / 0.7 = 373.98016,  v = 239.5 - 381.36115 * 0.15 / 0.7 = 157.77975.
+  const Pose2 q{2.0, 1.0, 0.5 * kPi};
+  const Pixel px = project_world(cam, q, {1.9, 1.25}, 0.7);
+  EXPECT_NEAR(px.u, 373.98016, 1e-4);
+  EXPECT_NEAR(px.v, 157.77975, 1e-4);
+  const Vec2 w = unproject_world(cam, q, {373.98016, 157.77975}, 0.7);
+  EXPECT_NEAR(w.x, 1.9, 1e-6);
+  EXPECT_NEAR(w.y, 1.25, 1e-6);
+  // Twice the distance halves the offset from the centre: u = 319.5 + 27.24008.
+  EXPECT_NEAR(project_world(cam, q, {1.9, 1.25}, 1.4).u, 346.74008, 1e-4);
+}
+
 TEST(Geometry, LateralReferenceHasZeroE1OnArcsAndPicksTheNearCrossing) {
   // A U path: its lateral line crosses both legs; the nearer one must win.
   Path path({0, 0, 0}, {{3.0, 0.0}, {kPi * 0.5, 2.0}, {3.0, 0.0}, {1.0, -1.3}});

@@ -100,8 +100,11 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
     // 1. camera and vision
     if (t + 1e-9 >= next_frame_s) {
       next_frame_s += frame_period_s;
-      control::PathSample ps;
-      ps.stamp_ns = t_ns;
+      // The truth at the pose this frame shows (the 100 Hz truth below may be up to 9 ms
+      // old): what vision is judged against.
+      const scenario::Truth at_frame = sc.truth(vehicle.pose(), s_hint);
+      // What the sensor reported, logged as it left the sensor.
+      FrameRecord fr{t, at_frame.e2_m, at_frame.e3_rad, at_frame.in_gap, false, 0.0, 0.0, 0.0};
       if (cfg.vision_in_loop) {
         shared->render(vehicle.pose(), cfg.camera.distance_m,
                        mix_seed(mix_seed(trial.seed, cfg.camera.noise_seed), frame_index), img);
@@ -114,21 +117,30 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
           ob = vision.process({raw, vision::Encoding::kBgr8, img.cols, img.rows}, cam, cfg.camera.distance_m,
                               tags, t_ns);
         }
-        ps.valid = ob.valid;
-        ps.e2_m = ob.e2_m;
-        ps.e3_rad = ob.e3_rad;
-        ps.rho_1_m = ob.rho_1_m;
+        fr.valid = ob.valid;
+        fr.e2_m = ob.e2_m;
+        fr.e3_rad = ob.e3_rad;
+        fr.rho_1_m = ob.rho_1_m;
       } else {
         // An ideal sensor: the truth at the reference point, invalid in gaps.
-        ps.valid = !truth.in_gap;
-        ps.e2_m = truth.e2_m;
-        ps.e3_rad = truth.e3_rad;
-        ps.rho_1_m = truth.rho_1_m;
+        fr.valid = !truth.in_gap;
+        fr.e2_m = truth.e2_m;
+        fr.e3_rad = truth.e3_rad;
+        fr.rho_1_m = truth.rho_1_m;
       }
+      out.frame_log.push_back(fr);
+      control::PathSample ps;
+      ps.stamp_ns = t_ns;
+      ps.valid = fr.valid;
+      ps.e2_m = fr.e2_m;
+      ps.e3_rad = fr.e3_rad;
+      ps.rho_1_m = fr.rho_1_m;
       last_vis_valid = ps.valid;
       last_vis_e2 = ps.e2_m;
       last_vis_e3 = ps.e3_rad;
-      metrics.add_vision(t, ps.valid, ps.e2_m, ps.e3_rad);
+      metrics.add_vision(t, fr.valid, fr.e2_m, fr.e3_rad);
+      if (fr.valid && !fr.truth_in_gap)
+        metrics.add_vision_error(t, fr.e2_m - fr.truth_e2_m, geometry::wrap_pi(fr.e3_rad - fr.truth_e3_rad));
       pending_obs = ps;
       ++frame_index;
     }
@@ -138,6 +150,8 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
       if (pending_obs) {
         cin.path = *pending_obs;
         pending_obs.reset();
+        out.control_log.push_back(
+            {t, cin.path->stamp_ns, cin.path->valid, cin.path->e2_m, cin.path->e3_rad, cin.path->rho_1_m});
       }
       cin.vehicle = control::VehicleSample{t_ns};
       cout = ctl.step(cin, t_ns);

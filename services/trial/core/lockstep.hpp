@@ -72,6 +72,24 @@ struct SeriesRow {
   double speed_m_s, phi_y_rad, phi_d_rad, omega_rad_s;
 };
 
+/// One camera frame: the truth at the pose the frame was rendered from, and what the
+/// sensor (vision, or the ideal sensor) reported for it.
+struct FrameRecord {
+  double t_s;
+  double truth_e2_m, truth_e3_rad;
+  bool truth_in_gap;
+  bool valid;
+  double e2_m, e3_rad, rho_1_m;
+};
+
+/// One control step that took a new path sample: the path input the control core got.
+struct ControlInputRecord {
+  double t_s;
+  std::int64_t path_stamp_ns;
+  bool valid;
+  double e2_m, e3_rad, rho_1_m;
+};
+
 struct TrialOutcome {
   ScheduledTrial trial;
   TrialMetrics metrics;
@@ -79,7 +97,9 @@ struct TrialOutcome {
   int targets_recognised{0};
   int targets_correct{0};
   std::vector<SeriesRow> series;
-  double wall_s{0.0};  ///< not deterministic: how long the computation took
+  std::vector<FrameRecord> frame_log;           ///< every camera frame, in order
+  std::vector<ControlInputRecord> control_log;  ///< every control step with a new path sample
+  double wall_s{0.0};                           ///< not deterministic: how long the computation took
   std::uint64_t frames{0};
 };
 

@@ -36,6 +36,15 @@ void MetricsAccumulator::add_vision(double t_s, bool valid, double e2_m, double 
   }
 }
 
+void MetricsAccumulator::add_vision_error(double t_s, double de2_m, double de3_rad) {
+  if (!start_s_ || end_s_ || t_s < *start_s_) return;
+  sum_de2_ += de2_m * de2_m;
+  sum_de3_ += de3_rad * de3_rad;
+  max_de2_ = std::max(max_de2_, std::abs(de2_m));
+  max_de3_ = std::max(max_de3_, std::abs(de3_rad));
+  ++n_verr_;
+}
+
 void MetricsAccumulator::close_episode(double t_s) {
   if (!lost_since_) return;
   const double d = t_s - *lost_since_;
@@ -70,6 +79,12 @@ TrialMetrics MetricsAccumulator::result() const {
   if (n_vis_valid_ > 0) {
     m.rmse_e2_vision_m = std::sqrt(sum_ve2_ / static_cast<double>(n_vis_valid_));
     m.rmse_e3_vision_rad = std::sqrt(sum_ve3_ / static_cast<double>(n_vis_valid_));
+  }
+  if (n_verr_ > 0) {
+    m.vision_error_rms_e2_m = std::sqrt(sum_de2_ / static_cast<double>(n_verr_));
+    m.vision_error_rms_e3_rad = std::sqrt(sum_de3_ / static_cast<double>(n_verr_));
+    m.vision_error_max_e2_m = max_de2_;
+    m.vision_error_max_e3_rad = max_de3_;
   }
   m.max_abs_e2_m = max_e2_;
   m.assist_active_fraction =

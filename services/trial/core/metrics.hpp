@@ -4,6 +4,9 @@
 // - RMSE of e2 and e3 from the ground truth, over the truth samples from the start to the
 //   goal (uniformly sampled; the caller feeds a fixed rate), and from vision's VALID
 //   observations beside it (what the system believed).
+// - vision's error against the truth: per valid frame outside a gap, vision's e2/e3 minus
+//   the true e2/e3 at the pose that frame was taken from (lockstep only: there the pose of
+//   each frame is known exactly); RMS and largest magnitude.
 // - task time: start to goal (or to the time limit when not completed).
 // - assist-active fraction: share of control status samples with the assistance acting.
 // - path-lost episodes: stretches of at least min_episode_s in which vision reports no
@@ -28,6 +31,10 @@ struct TrialMetrics {
   double rmse_e3_rad{0.0};
   std::optional<double> rmse_e2_vision_m;  ///< empty without valid observations
   std::optional<double> rmse_e3_vision_rad;
+  std::optional<double> vision_error_rms_e2_m;  ///< empty without add_vision_error samples
+  std::optional<double> vision_error_rms_e3_rad;
+  std::optional<double> vision_error_max_e2_m;  ///< largest |vision e2 - true e2|
+  std::optional<double> vision_error_max_e3_rad;
   double max_abs_e2_m{0.0};
   double assist_active_fraction{0.0};
   int path_lost_episodes{0};
@@ -44,6 +51,9 @@ class MetricsAccumulator {
   void start(double t_s);
   void add_truth(double t_s, double e2_m, double e3_rad, bool in_gap);
   void add_vision(double t_s, bool valid, double e2_m, double e3_rad);
+  /// Vision's error against the truth at the frame's pose (vision minus truth), for a
+  /// valid observation outside a gap.
+  void add_vision_error(double t_s, double de2_m, double de3_rad);
   void add_status(double t_s, bool assist_active);
   /// Ends the trial at t_s; completed when the goal was reached.
   void finish(double t_s, bool completed);
@@ -61,6 +71,8 @@ class MetricsAccumulator {
   std::uint64_t n_truth_{0};
   double sum_ve2_{0.0}, sum_ve3_{0.0};
   std::uint64_t n_vis_{0}, n_vis_valid_{0};
+  double sum_de2_{0.0}, sum_de3_{0.0}, max_de2_{0.0}, max_de3_{0.0};
+  std::uint64_t n_verr_{0};
   double max_e2_{0.0};
   std::uint64_t n_status_{0}, n_active_{0};
   bool in_gap_{false};

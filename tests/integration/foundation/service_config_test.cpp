@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "tests/integration/harness.hpp"
 
@@ -41,8 +42,9 @@ std::string tmp_file(const std::string& name, const std::string& text) {
 TEST(ServiceConfig, DeployFilesListEveryDescribedKey) {
   int checked = 0;
   for (const std::string& svc : kServices) {
-    if (!fs::exists(bin(svc))) continue;
     SCOPED_TRACE(svc);
+    // Every service is built with the suite: a missing binary is a failure, not a skip.
+    ASSERT_TRUE(fs::exists(bin(svc))) << bin(svc) << " is missing";
     auto [rc, printed] = run(svc + " --print-config", {bin(svc), "--print-config"});
     ASSERT_EQ(rc, 0) << printed;
     std::set<std::string> described, deployed;
@@ -53,7 +55,7 @@ TEST(ServiceConfig, DeployFilesListEveryDescribedKey) {
     EXPECT_EQ(described, deployed);
     ++checked;
   }
-  EXPECT_GE(checked, 1);
+  EXPECT_EQ(checked, static_cast<int>(kServices.size()));
 }
 
 TEST(ServiceConfig, RejectedConfigsExitWithStatus2NamingTheKey) {
@@ -79,4 +81,43 @@ TEST(ServiceConfig, RejectedConfigsExitWithStatus2NamingTheKey) {
   auto [rc, out] = run("recorder --set", {bin("recorder"), "--set", "record.camera_every_n=-3"});
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("record.camera_every_n"), std::string::npos) << out;
+}
+
+// The study refuses to run when the console's stick map (haptic_console yaw.*) and
+// control's h (stick.*, limits.omega_max_rad_s) differ: the operator would aim the stick at
+// one yaw rate and the vehicle would turn at another. Each of the four parameters alone.
+TEST(ServiceConfig, TrialRefusesMismatchedStickMaps) {
+  const fs::path deployed = fs::path(source_dir()) / "deploy" / "config" / "haptic_console.yaml";
+  struct Case {
+    const char* key;
+    double value;  // in range for haptic_console, but not control's value
+  };
+  for (const Case& c : {Case{"omega_max_rad_s", 0.6}, Case{"phi_max_rad", 0.3},
+                        Case{"phi_deadband_rad", 0.03}, Case{"rounding_frac", 0.25}}) {
+    SCOPED_TRACE(c.key);
+    YAML::Node hc = YAML::LoadFile(deployed.string());
+    ASSERT_TRUE(hc["yaw"][c.key].IsDefined());
+    hc["yaw"][c.key] = c.value;
+    std::stringstream ss;
+    ss << hc;
+    const std::string path = tmp_file(std::string("cohelm_stickmap_") + c.key + ".yaml", ss.str());
+    const std::string out_dir = (fs::temp_directory_path() / "cohelm_stickmap_run").string();
+    auto [rc, out] = run("trial experiment (mismatched " + std::string(c.key) + ")",
+                         {bin("trial"), "experiment", "--participants", "1", "--scenario", "straight",
+                          "--out", out_dir, "--set", "services.haptic_console_config=" + path});
+    EXPECT_EQ(rc, 2) << out;
+    EXPECT_NE(out.find("different stick maps"), std::string::npos) << out;
+  }
+  // The deployed file itself is accepted (the check is not simply always failing): the
+  // same command with the unmodified copy gets past the check and runs a trial.
+  std::stringstream ss;
+  ss << YAML::LoadFile(deployed.string());
+  const std::string same = tmp_file("cohelm_stickmap_same.yaml", ss.str());
+  const std::string out_dir = (fs::temp_directory_path() / "cohelm_stickmap_ok").string();
+  auto [rc, out] = run("trial experiment (same maps)",
+                       {bin("trial"), "experiment", "--participants", "1", "--scenario", "straight", "--out",
+                        out_dir, "--set", "services.haptic_console_config=" + same, "--set",
+                        "experiment.vision_in_loop=false", "--set", "experiment.threads=1"});
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_EQ(out.find("different stick maps"), std::string::npos) << out;
 }

@@ -3,6 +3,7 @@
 // gets the last sample.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <type_traits>
 
 #include "common/dds/json.hpp"
@@ -90,6 +91,80 @@ TEST(TopicTool, EveryTypeArrivesFieldForField) {
     }
     EXPECT_EQ(got, expected) << "sent " << expected.dump() << "\ngot  " << got.dump();
   }
+}
+
+// The test above checks every type but builds both sides through the same field
+// reflection, so a field named after its neighbour on both sides would pass. Here one
+// side is C code that names each field (compiled against the idlc types, no reflection)
+// and the other is JSON written out in the test.
+TEST(TopicTool, TypedSampleEchoesAsLiteralJson) {
+  dds::Participant pp(dds::resolve_domain(std::nullopt));
+  const dds::QosConfig qos;
+  dds::Writer<cohelm_control_VelocityCommand> w(pp, std::string(dds::topics::kControlCommand),
+                                                dds::Profile::Command, qos);
+  cohelm_control_VelocityCommand c{};
+  c.stamp_ns = 1234567890123;
+  c.seq = 42;
+  c.v_xi_m_s = 0.25;
+  c.v_eta_m_s = -0.125;
+  c.omega_rad_s = 0.375;
+  c.depth_m = 1.5;
+  c.mode = cohelm_control_MODE_CC;
+  Process echo("echo typed",
+               {bin("cohelm-topic"), "echo", "control/command", "--json", "--count", "1", "--timeout", "20"});
+  // Written until the echo got one (it may join after the first writes).
+  std::optional<int> rc;
+  for (int i = 0; i < 200 && !rc; ++i) {
+    w.write(c);
+    rc = echo.wait_exit(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(rc.has_value()) << "echo did not finish";
+  EXPECT_EQ(*rc, 0);
+  nlohmann::ordered_json got;
+  for (const std::string& line : echo.lines())
+    if (!line.empty() && line[0] == '{') got = nlohmann::ordered_json::parse(line);
+  const auto want = nlohmann::ordered_json::parse(
+      R"({"stamp_ns": 1234567890123, "seq": 42, "v_xi_m_s": 0.25, "v_eta_m_s": -0.125,
+          "omega_rad_s": 0.375, "depth_m": 1.5, "mode": "MODE_CC"})");
+  EXPECT_EQ(got, want) << got.dump();
+}
+
+TEST(TopicTool, LiteralJsonArrivesAsTypedSample) {
+  dds::Participant pp(dds::resolve_domain(std::nullopt));
+  const dds::QosConfig qos;
+  dds::Reader<cohelm_perception_PathObservation> r(pp, std::string(dds::topics::kVisionPath),
+                                                   dds::Profile::Command, qos);
+  Process pub("pub literal", {bin("cohelm-topic"), "pub", "vision/path", "--json",
+                              R"({"stamp_ns": 111, "frame_stamp_ns": 222, "frame_seq": 3, "valid": true,
+                   "status": "OBS_LOW_CONFIDENCE", "e2_m": 0.0125, "e3_rad": -0.5, "rho_1_m": 2.25,
+                   "rho_from_tag": true, "confidence": 0.75, "last_tag_id": 17, "tag_ids": [5, 9],
+                   "latency_ms": 4.5})",
+                              "--count", "50", "--rate", "10", "--wait-match", "10"});
+  dds::Owned<cohelm_perception_PathObservation> s;
+  bool got = false;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!got && std::chrono::steady_clock::now() < until) {
+    r.wait(std::chrono::milliseconds(200));
+    got = r.take_latest(s);
+  }
+  pub.stop();
+  ASSERT_TRUE(got) << "no sample";
+  const cohelm_perception_PathObservation& o = s.get();
+  EXPECT_EQ(o.stamp_ns, 111);
+  EXPECT_EQ(o.frame_stamp_ns, 222);
+  EXPECT_EQ(o.frame_seq, 3u);
+  EXPECT_TRUE(o.valid);
+  EXPECT_EQ(o.status, cohelm_perception_OBS_LOW_CONFIDENCE);
+  EXPECT_EQ(o.e2_m, 0.0125);
+  EXPECT_EQ(o.e3_rad, -0.5);
+  EXPECT_EQ(o.rho_1_m, 2.25);
+  EXPECT_TRUE(o.rho_from_tag);
+  EXPECT_EQ(o.confidence, 0.75);
+  EXPECT_EQ(o.last_tag_id, 17);
+  ASSERT_EQ(o.tag_ids._length, 2u);
+  EXPECT_EQ(o.tag_ids._buffer[0], 5);
+  EXPECT_EQ(o.tag_ids._buffer[1], 9);
+  EXPECT_EQ(o.latency_ms, 4.5);
 }
 
 TEST(TopicTool, LateJoinerOfLatchedTopicGetsLastSample) {

@@ -447,11 +447,15 @@ TEST(InputChecks, StepIgnoresBadSamplesAndStaysFinite) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_int_distribution<int> pick(0, 11);
+  // Each kind of bad value is drawn (counted below, so a generator that never draws one
+  // fails instead of passing quietly).
+  int n_nan = 0, n_pos_inf = 0, n_neg_inf = 0, n_huge = 0;
   auto wild = [&](double scale) {
     const int k = pick(rng);
-    if (k == 0) return kNaN;
-    if (k == 1) return k == 1 ? kInf : -kInf;
-    if (k == 2) return 1e300 * u(rng);
+    if (k == 0) return ++n_nan, kNaN;
+    if (k == 1) return ++n_pos_inf, kInf;
+    if (k == 2) return ++n_neg_inf, -kInf;
+    if (k == 3) return ++n_huge, 1e300 * u(rng);
     return scale * u(rng);
   };
   ControlCore core(p);
@@ -471,6 +475,11 @@ TEST(InputChecks, StepIgnoresBadSamplesAndStaysFinite) {
     ASSERT_LE(std::abs(o.command.omega_rad_s), p.omega_max_rad_s);
     ASSERT_LE(std::abs(o.guidance.phi_d_rad), p.phi_max_rad);
   }
+  // 20000 steps x 6 wild fields, 1/12 each: about 10000 of every kind.
+  EXPECT_GT(n_nan, 5000);
+  EXPECT_GT(n_pos_inf, 5000);
+  EXPECT_GT(n_neg_inf, 5000);
+  EXPECT_GT(n_huge, 5000);
 }
 
 }  // namespace

@@ -1,7 +1,13 @@
 // The lockstep trial composes the real cores; these runs check that it closes the loop
-// (the vehicle gets to the goal), that it is deterministic, and that the modes differ
-// the way the method says (assistance only in CC).
+// (the vehicle gets to the goal), that it is deterministic, that the modes differ the way
+// the method says (assistance only in CC), that the study's headline result holds (CC
+// follows the path better than MC), and that vision, judged against the truth of every
+// frame, is what drives control.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
 
 #include "services/haptic_console/core/population.hpp"
 #include "services/trial/core/lockstep.hpp"
@@ -13,6 +19,7 @@ namespace {
 scenario::Scenario load(const std::string& name) {
   return scenario::load_scenario(scenario::find_scenario(name));
 }
+constexpr double kDeg = geometry::kPi / 180.0;
 }  // namespace
 
 TEST(Lockstep, IdealSensorTrialReachesTheGoalInBothModes) {
@@ -21,21 +28,40 @@ TEST(Lockstep, IdealSensorTrialReachesTheGoalInBothModes) {
   cfg.vision_in_loop = false;
   cfg.time_limit_s = 60.0;
   const auto op = haptic_console::draw_participant({}, 5, 0);
+  std::map<TrialMode, TrialMetrics> got;
   for (TrialMode m : {TrialMode::kMc, TrialMode::kCc}) {
     SCOPED_TRACE(to_string(m));
     const TrialOutcome r = run_lockstep_trial(cfg, sc, {1, 1, m, 99}, op);
+    got[m] = r.metrics;
+    std::printf("ideal straight %s: rmse e2 %.5f m, e3 %.5f rad, max |e2| %.4f m, %.2f s, assist %.3f\n",
+                to_string(m), r.metrics.rmse_e2_m, r.metrics.rmse_e3_rad, r.metrics.max_abs_e2_m,
+                r.metrics.time_s, r.metrics.assist_active_fraction);
     EXPECT_TRUE(r.metrics.completed);
     EXPECT_GT(r.metrics.time_s, 10.0);
     EXPECT_LT(r.metrics.time_s, 50.0);
-    EXPECT_LT(r.metrics.rmse_e2_m, 0.1);
-    EXPECT_LT(r.metrics.max_abs_e2_m, 0.3);
     if (m == TrialMode::kMc) {
       EXPECT_EQ(r.metrics.assist_active_fraction, 0.0);
     } else {
       EXPECT_GT(r.metrics.assist_active_fraction, 0.5);
     }
     EXPECT_FALSE(r.series.empty());
+    // The ideal sensor hands control the truth of the last 100 Hz sample (up to 9 ms old),
+    // invalid in gaps: it disagrees with the frame's own truth at most on the frame that
+    // crosses a gap edge.
+    int mismatched = 0;
+    for (const FrameRecord& f : r.frame_log) mismatched += f.valid == f.truth_in_gap ? 1 : 0;
+    EXPECT_LE(mismatched, 2 * static_cast<int>(sc.gaps.size()));
   }
+  // Measured (this commit): MC e2 0.0201 m, e3 0.132 rad, max |e2| 0.051 m; CC e2 0.0028 m,
+  // e3 0.0166 rad, max |e2| 0.0096 m. Deterministic, so the bounds are 1.5-2x the CC figures.
+  const TrialMetrics& mc = got[TrialMode::kMc];
+  const TrialMetrics& cc = got[TrialMode::kCc];
+  EXPECT_LT(cc.rmse_e2_m, 0.005);
+  EXPECT_LT(cc.rmse_e3_rad, 0.03);
+  EXPECT_LT(cc.max_abs_e2_m, 0.015);
+  EXPECT_LT(cc.rmse_e2_m, 0.3 * mc.rmse_e2_m);
+  EXPECT_LT(cc.rmse_e3_rad, 0.3 * mc.rmse_e3_rad);
+  EXPECT_LT(mc.max_abs_e2_m, 0.1);
 }
 
 TEST(Lockstep, VisionInTheLoopIsDeterministicForASeed) {
@@ -53,8 +79,11 @@ TEST(Lockstep, VisionInTheLoopIsDeterministicForASeed) {
   EXPECT_EQ(a.metrics.time_s, b.metrics.time_s);
   ASSERT_EQ(a.series.size(), b.series.size());
   EXPECT_EQ(a.series.back().x_m, b.series.back().x_m);
-  // Vision's own errors track the truth it was rendered from.
-  EXPECT_NEAR(*a.metrics.rmse_e2_vision_m, a.metrics.rmse_e2_m, 0.02);
+  ASSERT_EQ(a.frame_log.size(), b.frame_log.size());
+  for (std::size_t i = 0; i < a.frame_log.size(); ++i) {
+    ASSERT_EQ(a.frame_log[i].e2_m, b.frame_log[i].e2_m) << i;
+    ASSERT_EQ(a.frame_log[i].e3_rad, b.frame_log[i].e3_rad) << i;
+  }
   // The gap was seen as a gap: some frames invalid, most valid.
   EXPECT_GT(a.metrics.vision_valid, a.metrics.vision_samples * 8 / 10);
   EXPECT_LT(a.metrics.vision_valid, a.metrics.vision_samples);
@@ -63,4 +92,107 @@ TEST(Lockstep, VisionInTheLoopIsDeterministicForASeed) {
       "vision\n",
       a.metrics.time_s, a.wall_s, static_cast<unsigned long>(a.frames), a.metrics.rmse_e2_m,
       *a.metrics.rmse_e2_vision_m);
+}
+
+// Vision against the truth at each frame's own pose, on the curved scenario, and control
+// fed exactly what vision reported (not the truth, not a scaled or stale copy).
+TEST(Lockstep, VisionIsRightPerFrameAndIsWhatControlGets) {
+  const auto sc = load("s_curve");
+  LockstepConfig cfg;
+  cfg.time_limit_s = 90.0;
+  const auto op = haptic_console::draw_participant({}, 1, 0);
+  const TrialOutcome r = run_lockstep_trial(cfg, sc, {1, 1, TrialMode::kCc, 77}, op);
+  ASSERT_TRUE(r.metrics.completed);
+  ASSERT_EQ(r.frame_log.size(), r.frames);
+  double max_de2 = 0.0, max_de3 = 0.0, sum_de2 = 0.0, sum_de3 = 0.0;
+  std::size_t n = 0, n_out_of_gap = 0;
+  for (const FrameRecord& f : r.frame_log) {
+    if (f.truth_in_gap) continue;
+    ++n_out_of_gap;
+    if (!f.valid) continue;
+    const double de2 = f.e2_m - f.truth_e2_m;
+    const double de3 = geometry::wrap_pi(f.e3_rad - f.truth_e3_rad);
+    max_de2 = std::max(max_de2, std::abs(de2));
+    max_de3 = std::max(max_de3, std::abs(de3));
+    sum_de2 += de2 * de2;
+    sum_de3 += de3 * de3;
+    ++n;
+  }
+  ASSERT_GT(n, 0u);
+  const double rms_de2 = std::sqrt(sum_de2 / static_cast<double>(n));
+  const double rms_de3 = std::sqrt(sum_de3 / static_cast<double>(n));
+  std::printf(
+      "vision vs truth per frame (s_curve CC, %zu valid of %zu frames outside gaps): e2 rms %.3f mm max %.3f "
+      "mm, e3 rms %.3f deg max %.3f deg\n",
+      n, n_out_of_gap, 1e3 * rms_de2, 1e3 * max_de2, rms_de3 / kDeg, max_de3 / kDeg);
+  // The metric in the core is the same figure.
+  ASSERT_TRUE(r.metrics.vision_error_rms_e2_m.has_value());
+  EXPECT_NEAR(*r.metrics.vision_error_rms_e2_m, rms_de2, 1e-12);
+  EXPECT_NEAR(*r.metrics.vision_error_max_e3_rad, max_de3, 1e-12);
+  EXPECT_GT(n, n_out_of_gap * 95 / 100);
+  // Measured (this commit, s_curve CC, 532 valid frames): e2 rms 0.21 mm, max 0.82 mm;
+  // e3 rms 0.36 deg, max 2.9 deg (a curve entrance). Deterministic for the seed; the
+  // bounds leave about 2-3x for other participants' trajectories.
+  EXPECT_LT(rms_de2, 0.6e-3);
+  EXPECT_LT(max_de2, 2.5e-3);
+  EXPECT_LT(rms_de3, 1.0 * kDeg);
+  EXPECT_LT(max_de3, 6.0 * kDeg);
+  // Not the truth itself either: a rendered, noisy frame is never exact.
+  EXPECT_GT(rms_de2, 1e-5);
+
+  // Control got every frame, in order, with vision's own values, from the next control tick.
+  ASSERT_EQ(r.control_log.size(), r.frame_log.size());
+  for (std::size_t i = 0; i < r.control_log.size(); ++i) {
+    const ControlInputRecord& c = r.control_log[i];
+    const FrameRecord& f = r.frame_log[i];
+    ASSERT_EQ(c.path_stamp_ns, std::llround(f.t_s * 1e9)) << i;
+    ASSERT_EQ(c.valid, f.valid) << i;
+    ASSERT_EQ(c.e2_m, f.e2_m) << i;
+    ASSERT_EQ(c.e3_rad, f.e3_rad) << i;
+    ASSERT_EQ(c.rho_1_m, f.rho_1_m) << i;
+    ASSERT_GE(c.t_s, f.t_s) << i;
+    ASSERT_LT(c.t_s - f.t_s, 1.0 / cfg.control_rate_hz + 1e-9) << i;
+  }
+}
+
+// The study's headline: on the real cores, with vision in the loop, CC keeps the vehicle
+// closer to the path than MC, laterally and in heading, for every participant and seed.
+TEST(Lockstep, CooperativeControlFollowsThePathBetterThanManual) {
+  const auto sc = load("s_curve");
+  LockstepConfig cfg;
+  cfg.time_limit_s = 90.0;
+  const vehicle_io::SurfaceRenderer renderer(sc, cfg.camera.model, cfg.render);
+  for (std::uint64_t seed : {1u, 2u}) {
+    const auto schedule = crossover_schedule(3, seed);
+    const auto population = haptic_console::draw_population({}, seed, 3, cfg.operator_base);
+    std::map<int, std::map<TrialMode, TrialMetrics>> m;
+    for (const ScheduledTrial& t : schedule) {
+      const TrialOutcome r =
+          run_lockstep_trial(cfg, sc, t, population[static_cast<std::size_t>(t.participant - 1)], &renderer);
+      m[t.participant][t.mode] = r.metrics;
+    }
+    for (const auto& [p, mm] : m) {
+      const TrialMetrics& mc = mm.at(TrialMode::kMc);
+      const TrialMetrics& cc = mm.at(TrialMode::kCc);
+      std::printf(
+          "headline s_curve seed %lu p%d: e2 MC %.4f CC %.4f m (ratio %.2f), e3 MC %.4f CC %.4f rad (ratio "
+          "%.2f), "
+          "time MC %.1f CC %.1f s\n",
+          static_cast<unsigned long>(seed), p, mc.rmse_e2_m, cc.rmse_e2_m, cc.rmse_e2_m / mc.rmse_e2_m,
+          mc.rmse_e3_rad, cc.rmse_e3_rad, cc.rmse_e3_rad / mc.rmse_e3_rad, mc.time_s, cc.time_s);
+      SCOPED_TRACE("seed " + std::to_string(seed) + " participant " + std::to_string(p));
+      EXPECT_TRUE(mc.completed);
+      EXPECT_TRUE(cc.completed);
+      // Measured over these 6 participant pairs (this commit): CC/MC ratio of RMSE e2
+      // 0.13-0.21, of RMSE e3 0.22-0.41; CC e2 0.0047-0.0082 m, CC e3 0.041-0.061 rad;
+      // MC e2 0.031-0.046 m. The stated margin: CC at most half of MC in e2 and at most
+      // 60 % of MC in e3, for every pair; CC within 1.5x of its measured worst.
+      EXPECT_LT(cc.rmse_e2_m, 0.5 * mc.rmse_e2_m);
+      EXPECT_LT(cc.rmse_e3_rad, 0.6 * mc.rmse_e3_rad);
+      EXPECT_LT(cc.rmse_e2_m, 0.012);
+      EXPECT_LT(cc.rmse_e3_rad, 0.09);
+      EXPECT_GT(cc.assist_active_fraction, 0.5);
+      EXPECT_EQ(mc.assist_active_fraction, 0.0);
+    }
+  }
 }

@@ -60,6 +60,25 @@ TEST(Metrics, PathLostEpisodesCountOnlyOutsideGapsAndLongEnough) {
   EXPECT_FALSE(r.completed);
 }
 
+TEST(Metrics, VisionErrorAgainstTruthFromKnownSamples) {
+  MetricsAccumulator m;
+  m.start(0.0);
+  EXPECT_FALSE(m.result().vision_error_rms_e2_m.has_value());
+  m.add_vision_error(-1.0, 5.0, 5.0);  // before the start: ignored
+  m.add_vision_error(0.1, 0.003, -0.02);
+  m.add_vision_error(0.2, -0.004, 0.01);
+  m.add_vision_error(0.3, 0.0, 0.0);
+  m.finish(1.0, true);
+  m.add_vision_error(1.1, 9.0, 9.0);  // after the end: ignored
+  const TrialMetrics r = m.result();
+  ASSERT_TRUE(r.vision_error_rms_e2_m.has_value());
+  // sqrt((9 + 16 + 0) e-6 / 3) and sqrt((4 + 1 + 0) e-4 / 3)
+  EXPECT_NEAR(*r.vision_error_rms_e2_m, 0.0028867513459481, 1e-12);
+  EXPECT_NEAR(*r.vision_error_rms_e3_rad, 0.0129099444873581, 1e-12);
+  EXPECT_DOUBLE_EQ(*r.vision_error_max_e2_m, 0.004);
+  EXPECT_DOUBLE_EQ(*r.vision_error_max_e3_rad, 0.02);
+}
+
 TEST(Schedule, CrossoverIsCounterbalancedAndReproducible) {
   const auto s = crossover_schedule(16, 7);
   ASSERT_EQ(s.size(), 32u);
