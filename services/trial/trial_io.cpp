@@ -143,6 +143,14 @@ void write_trials(const fs::path& run, const std::vector<TrialOutcome>& outcomes
         m.rmse_e2_vision_m ? nlohmann::ordered_json(*m.rmse_e2_vision_m) : nlohmann::ordered_json();
     s["rmse_e3_vision_rad"] =
         m.rmse_e3_vision_rad ? nlohmann::ordered_json(*m.rmse_e3_vision_rad) : nlohmann::ordered_json();
+    // Vision against the truth of each frame's pose: lockstep only (null in live trials).
+    const auto opt_json = [](const std::optional<double>& v) {
+      return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json();
+    };
+    s["vision_error_rms_e2_m"] = opt_json(m.vision_error_rms_e2_m);
+    s["vision_error_max_e2_m"] = opt_json(m.vision_error_max_e2_m);
+    s["vision_error_rms_e3_rad"] = opt_json(m.vision_error_rms_e3_rad);
+    s["vision_error_max_e3_rad"] = opt_json(m.vision_error_max_e3_rad);
     s["max_abs_e2_m"] = m.max_abs_e2_m;
     s["path_lost_episodes"] = m.path_lost_episodes;
     s["targets_total"] = o.targets_total;

@@ -1,7 +1,8 @@
 """The demo end to end in its short form (CI): every service a real process over DDS on
 loopback, MC then CC on the s_curve scenario with the same simulated participant; then the
 same participant in lockstep, whose RMSEs must agree with the live ones within a stated
-tolerance (the consistency test)."""
+tolerance derived from measured spread (the consistency test), and CC must beat MC live by
+the margin the lockstep test states."""
 import json
 import math
 import os
@@ -17,10 +18,31 @@ SCENARIO = "s_curve"
 
 # Live and lockstep run the same cores on the same participant, but live timing (DDS
 # latency, 50 Hz and 30 Hz loops that are not phase-locked, scheduling on a shared machine)
-# differs, so the trajectories are not identical. The RMSE of each mode must agree within
-# 35 % of the lockstep value or 1 cm / 0.02 rad, whichever is larger.
-REL_TOL = 0.35
-ABS_TOL = {"rmse_e2_m": 0.01, "rmse_e3_rad": 0.02}
+# differs, so the trajectories are not identical. Measured: 8 runs of this demo (s_curve,
+# participant 1, seed 1) on this 2-core machine shared with 4 other builds (3 of them while
+# a mutation run compiled), against the deterministic lockstep (MC e2 0.0386 m, e3 0.1133
+# rad; CC e2 0.00603 m, e3 0.0463 rad). Ratio live / lockstep:
+#   MC e2 1.020-1.063, MC e3 1.023-1.185, CC e2 1.115-1.172, CC e3 1.049-1.098
+# (live a little worse, always: the loops that are not phase-locked add delay). The band
+# accepted: the measured range widened on each side by its own width (at least 0.05), the
+# lower end at most 1 (a live run as good as lockstep is consistent too).
+MEASURED_RATIO = {
+    ("MC", "rmse_e2_m"): (1.020, 1.063),
+    ("MC", "rmse_e3_rad"): (1.023, 1.185),
+    ("CC", "rmse_e2_m"): (1.115, 1.172),
+    ("CC", "rmse_e3_rad"): (1.049, 1.098),
+}
+
+
+def ratio_band(lo, hi):
+    w = max(hi - lo, 0.05)
+    return min(1.0, lo - w), hi + w
+
+
+# The headline on the live path: CC below MC by the margin the lockstep test states
+# (tests/unit/trial/lockstep_test.cpp); live measured CC/MC 0.167-0.177 in e2 and
+# 0.366-0.429 in e3 (the 8 runs above).
+CC_OVER_MC_MAX = {"rmse_e2_m": 0.5, "rmse_e3_rad": 0.6}
 
 
 def run(cmd, timeout, env=None):
@@ -81,11 +103,21 @@ class Demo(unittest.TestCase):
         live = {t["mode"]: t for t in json.loads((self.run_dir / "summary.json").read_text())}
         step = {t["mode"]: t for t in json.loads((lock / "summary.json").read_text())}
         for mode in ("MC", "CC"):
-            for key, abs_tol in ABS_TOL.items():
+            for key in ("rmse_e2_m", "rmse_e3_rad"):
                 a, b = live[mode][key], step[mode][key]
-                print(f"consistency {mode} {key}: live {a:.4f}, lockstep {b:.4f}")
-                self.assertLessEqual(abs(a - b), max(REL_TOL * b, abs_tol), f"{mode} {key}")
+                lo, hi = ratio_band(*MEASURED_RATIO[(mode, key)])
+                print(f"consistency {mode} {key}: live {a:.5f}, lockstep {b:.5f}, ratio {a / b:.3f} "
+                      f"(band {lo:.3f}-{hi:.3f})")
+                self.assertGreaterEqual(a / b, lo, f"{mode} {key}")
+                self.assertLessEqual(a / b, hi, f"{mode} {key}")
 
+    def test_live_cc_beats_mc(self):
+        self.assertEqual(self.rc, 0)
+        live = {t["mode"]: t for t in json.loads((self.run_dir / "summary.json").read_text())}
+        for key, most in CC_OVER_MC_MAX.items():
+            r = live["CC"][key] / live["MC"][key]
+            print(f"live CC/MC {key}: {r:.3f} (at most {most})")
+            self.assertLess(r, most, key)
 
 if __name__ == "__main__":
     unittest.main()
