@@ -35,7 +35,12 @@ def copy_tree(root: Path, dst: Path):
             continue
         out = dst / rel
         out.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(src, out)
+        data = src.read_bytes()
+        # Written only when different, and with a fresh mtime (not the original's): a kept
+        # scratch build must rebuild what a mutation of an earlier run left behind.
+        if not out.exists() or out.read_bytes() != data:
+            out.write_bytes(data)
+            shutil.copymode(src, out)
 
 
 def failed_tests(log: Path, start: int) -> str:
@@ -56,7 +61,7 @@ def load_table(path: Path):
     table = yaml.safe_load(path.read_text())
     ids = set()
     for m in table:
-        for key in ("id", "what", "file", "original", "replacement", "targets", "tests"):
+        for key in ("id", "what", "file", "original", "replacement", "targets", "tests"):  # + gtest_filter
             if key not in m:
                 sys.exit(f"{path}: mutation {m.get('id', '?')} lacks '{key}'")
         if m["id"] in ids:
@@ -89,6 +94,11 @@ def main():
     # Copied over any earlier copy: a kept --scratch reuses its build tree.
     src.mkdir(parents=True, exist_ok=True)
     copy_tree(root, src)
+    # The files the table mutates are rebuilt once in the baseline, whatever an interrupted
+    # earlier run left in a kept build tree.
+    for m in table:
+        if (src / m["file"]).exists():
+            (src / m["file"]).touch()
     log = scratch / "mutate.log"
     print(f"mutate: scratch copy in {src}, build in {build}, log {log}", flush=True)
     env_launcher = []
@@ -131,6 +141,11 @@ def main():
                 verdict = "ERROR: does not build"
             else:
                 start = log.stat().st_size
+                # Optional: only some GoogleTest cases, to show that one test alone catches it.
+                if m.get("gtest_filter"):
+                    os.environ["GTEST_FILTER"] = m["gtest_filter"]
+                else:
+                    os.environ.pop("GTEST_FILTER", None)
                 rc = sh(["ctest", "--test-dir", str(build), "-R", m["tests"], "--output-on-failure", "--no-tests=error"],
                         scratch, log, 1800)
                 verdict = f"caught by {failed_tests(log, start)}" if rc != 0 else "SURVIVED"
@@ -143,7 +158,8 @@ def main():
     total = time.monotonic() - t0
     lines = ["| id | mutation | file | tests | result | s |", "|---|---|---|---|---|---|"]
     for m, verdict, dt in rows:
-        lines.append(f"| {m['id']} | {m['what']} | `{m['file']}` | `{m['tests']}` | {verdict} | {dt:.0f} |")
+        tests = m["tests"] + (f" ({m['gtest_filter']})" if m.get("gtest_filter") else "")
+        lines.append(f"| {m['id']} | {m['what']} | `{m['file']}` | `{tests}` | {verdict} | {dt:.0f} |")
     caught = sum(1 for _, v, _ in rows if v.startswith("caught"))
     lines.append(f"\n{caught} of {len(rows)} caught; {total:.0f} s in all (baseline included), -j{a.jobs}")
     report = "\n".join(lines)

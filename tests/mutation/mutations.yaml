@@ -138,3 +138,38 @@
   replacement: "if (y.phi_max_rad != c.phi_max_rad ||"
   targets: it_service_config trial recorder control vehicle_io vision haptic_console
   tests: "^it_service_config$"
+
+# --- the same mutations against one test alone (gtest_filter), to show that the headline
+# test by itself fails when the loop is broken, not only the ideal-sensor test that runs first.
+- id: headline-lateral-dropped
+  what: v_eta dropped, judged by the headline test alone
+  file: services/trial/core/lockstep.cpp
+  original: "const vs::BodyVelocity cmd{cout.command.v_xi_m_s, cout.command.v_eta_m_s, cout.command.omega_rad_s};"
+  replacement: "const vs::BodyVelocity cmd{cout.command.v_xi_m_s, 0.0, cout.command.omega_rad_s};"
+  targets: unit_trial
+  tests: "^unit_trial$"
+  gtest_filter: "Lockstep.CooperativeControlFollowsThePathBetterThanManual"
+- id: headline-guidance-sign
+  what: haptic guidance sign flipped, judged by the headline test alone
+  file: services/haptic_console/core/haptic_controller.cpp
+  original: "phi_d = guidance->phi_d_rad;"
+  replacement: "phi_d = -guidance->phi_d_rad;"
+  targets: unit_trial
+  tests: "^unit_trial$"
+  gtest_filter: "Lockstep.CooperativeControlFollowsThePathBetterThanManual"
+- id: vision-check-truth-not-vision
+  what: control fed the truth, judged by the per-frame vision test alone
+  file: services/trial/core/lockstep.cpp
+  original: "ps.e2_m = fr.e2_m;\n      ps.e3_rad = fr.e3_rad;"
+  replacement: "ps.e2_m = fr.truth_e2_m;\n      ps.e3_rad = fr.truth_e3_rad;"
+  targets: unit_trial
+  tests: "^unit_trial$"
+  gtest_filter: "Lockstep.VisionIsRightPerFrameAndIsWhatControlGets"
+- id: render-fov-scale
+  what: fx 5 % off, judged by the rendered image against hand-computed pixels
+  file: common/geometry/camera.cpp
+  original: "c.fx_px = 0.5 * width_px / std::tan(0.5 * hfov_rad);"
+  replacement: "c.fx_px = 0.5 * width_px / std::tan(0.525 * hfov_rad);"
+  targets: unit_render
+  tests: "^unit_render$"
+  gtest_filter: "Render.TapeEdgesAtHandComputedPixels"

@@ -279,6 +279,35 @@ TEST(Render, TapeEdgesAndGapsAreWhereProjectWorldSays) {
   std::printf("tape edges vs project_world (straight and arc): worst %.2f mm\n", worst_m * 1e3);
 }
 
+// The absolute scale of the image, with numbers worked out by hand (not through
+// project_world, which the renderer shares): straight's tape (centre y = 1.35 m, 0.05 m
+// wide) seen from (1.0, 1.25) heading +x, 0.7 m below. Its edges are 0.075 and 0.125 m to
+// the vehicle's left, i.e. right of the image centre 319.5 by fx * eta / h with
+// fx = 320 / tan(40 deg) = 381.36115 px: u = 360.360 and 387.600.
+TEST(Render, TapeEdgesAtHandComputedPixels) {
+  const auto straight = scenario::load_scenario(kDeploy + "straight.yaml");
+  const SurfaceRenderer r(straight, default_camera(), clean_options());
+  cv::Mat frame;
+  r.render({1.0, 1.25, 0.0}, kDepth_m, 1, frame);
+  const int row = 240;
+  const double bg_b = straight.colours.background.b, tape_b = straight.colours.tape.b;
+  const double mid = 0.5 * (bg_b + tape_b);
+  auto blue = [&](int u) { return static_cast<double>(frame.at<cv::Vec3b>(row, u)[0]); };
+  // Sub-pixel crossings of the mid level along the row (linear between pixel centres).
+  std::vector<double> crossings;
+  for (int u = 300; u < 450; ++u) {
+    const double a = blue(u) - mid, b = blue(u + 1) - mid;
+    if ((a < 0.0) != (b < 0.0)) crossings.push_back(u + a / (a - b));
+  }
+  ASSERT_EQ(crossings.size(), 2u);
+  // Measured 0.046 and 0.015 px off; 0.3 px = 0.55 mm at this depth. A 5 % error in fx
+  // moves the edges by 2.0 and 3.4 px.
+  EXPECT_NEAR(crossings[0], 360.360, 0.3);
+  EXPECT_NEAR(crossings[1], 387.600, 0.3);
+  EXPECT_NEAR(blue(374), tape_b, 5.0);  // the centreline, u = 373.98
+  std::printf("tape edges at u %.3f and %.3f px (by hand: 360.360, 387.600)\n", crossings[0], crossings[1]);
+}
+
 TEST(Render, OutsideThePoolIsWall) {
   const auto sc = scenario::load_scenario(kDeploy + "straight.yaml");
   const auto cam = default_camera();
