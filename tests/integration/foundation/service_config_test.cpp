@@ -120,4 +120,5 @@ TEST(ServiceConfig, TrialRefusesMismatchedStickMaps) {
                         "experiment.vision_in_loop=false", "--set", "experiment.threads=1"});
   EXPECT_EQ(rc, 0) << out;
   EXPECT_EQ(out.find("different stick maps"), std::string::npos) << out;
+  fs::remove_all(out_dir);
 }

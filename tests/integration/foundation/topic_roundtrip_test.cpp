@@ -97,11 +97,30 @@ TEST(TopicTool, EveryTypeArrivesFieldForField) {
 // reflection, so a field named after its neighbour on both sides would pass. Here one
 // side is C code that names each field (compiled against the idlc types, no reflection)
 // and the other is JSON written out in the test.
-TEST(TopicTool, TypedSampleEchoesAsLiteralJson) {
+namespace {
+// Writes a C sample on topic until `cohelm-topic echo --json` prints one; returns what it printed.
+template <class T>
+nlohmann::ordered_json echo_of(const std::string& topic, const T& sample, dds::Profile profile) {
   dds::Participant pp(dds::resolve_domain(std::nullopt));
-  const dds::QosConfig qos;
-  dds::Writer<cohelm_control_VelocityCommand> w(pp, std::string(dds::topics::kControlCommand),
-                                                dds::Profile::Command, qos);
+  dds::Writer<T> w(pp, topic, profile, dds::QosConfig{});
+  Process echo("echo typed " + topic,
+               {bin("cohelm-topic"), "echo", topic, "--json", "--count", "1", "--timeout", "20"});
+  // Written until the echo got one (it may join after the first writes).
+  std::optional<int> rc;
+  for (int i = 0; i < 200 && !rc; ++i) {
+    w.write(sample);
+    rc = echo.wait_exit(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(rc.has_value()) << "echo did not finish";
+  EXPECT_EQ(rc.value_or(-1), 0);
+  nlohmann::ordered_json got;
+  for (const std::string& line : echo.lines())
+    if (!line.empty() && line[0] == '{') got = nlohmann::ordered_json::parse(line);
+  return got;
+}
+}  // namespace
+
+TEST(TopicTool, TypedSampleEchoesAsLiteralJson) {
   cohelm_control_VelocityCommand c{};
   c.stamp_ns = 1234567890123;
   c.seq = 42;
@@ -110,30 +129,34 @@ TEST(TopicTool, TypedSampleEchoesAsLiteralJson) {
   c.omega_rad_s = 0.375;
   c.depth_m = 1.5;
   c.mode = cohelm_control_MODE_CC;
-  Process echo("echo typed",
-               {bin("cohelm-topic"), "echo", "control/command", "--json", "--count", "1", "--timeout", "20"});
-  // Written until the echo got one (it may join after the first writes).
-  std::optional<int> rc;
-  for (int i = 0; i < 200 && !rc; ++i) {
-    w.write(c);
-    rc = echo.wait_exit(std::chrono::milliseconds(100));
-  }
-  ASSERT_TRUE(rc.has_value()) << "echo did not finish";
-  EXPECT_EQ(*rc, 0);
-  nlohmann::ordered_json got;
-  for (const std::string& line : echo.lines())
-    if (!line.empty() && line[0] == '{') got = nlohmann::ordered_json::parse(line);
-  const auto want = nlohmann::ordered_json::parse(
-      R"({"stamp_ns": 1234567890123, "seq": 42, "v_xi_m_s": 0.25, "v_eta_m_s": -0.125,
-          "omega_rad_s": 0.375, "depth_m": 1.5, "mode": "MODE_CC"})");
-  EXPECT_EQ(got, want) << got.dump();
+  const auto cmd = echo_of(std::string(dds::topics::kControlCommand), c, dds::Profile::Command);
+  EXPECT_EQ(cmd, nlohmann::ordered_json::parse(
+                     R"({"stamp_ns": 1234567890123, "seq": 42, "v_xi_m_s": 0.25, "v_eta_m_s": -0.125,
+                         "omega_rad_s": 0.375, "depth_m": 1.5, "mode": "MODE_CC"})"))
+      << cmd.dump();
+
+  cohelm_input_OperatorInput op{};
+  op.stamp_ns = 987654321;
+  op.seq = 7;
+  op.stick_x = 0.5;
+  op.phi_y_rad = -0.0625;
+  op.speed_m_s = 0.1875;
+  op.assist_off = true;
+  op.mode_request = cohelm_input_MODE_REQUEST_MC;
+  op.device_ok = false;
+  op.hand_force_n = 2.75;
+  const auto in = echo_of(std::string(dds::topics::kOperatorInput), op, dds::Profile::Command);
+  EXPECT_EQ(in, nlohmann::ordered_json::parse(
+                    R"({"stamp_ns": 987654321, "seq": 7, "stick_x": 0.5, "phi_y_rad": -0.0625,
+                        "speed_m_s": 0.1875, "assist_off": true, "mode_request": "MODE_REQUEST_MC",
+                        "device_ok": false, "hand_force_n": 2.75})"))
+      << in.dump();
 }
 
 TEST(TopicTool, LiteralJsonArrivesAsTypedSample) {
   dds::Participant pp(dds::resolve_domain(std::nullopt));
-  const dds::QosConfig qos;
   dds::Reader<cohelm_perception_PathObservation> r(pp, std::string(dds::topics::kVisionPath),
-                                                   dds::Profile::Command, qos);
+                                                   dds::Profile::Command, dds::QosConfig{});
   Process pub("pub literal", {bin("cohelm-topic"), "pub", "vision/path", "--json",
                               R"({"stamp_ns": 111, "frame_stamp_ns": 222, "frame_seq": 3, "valid": true,
                    "status": "OBS_LOW_CONFIDENCE", "e2_m": 0.0125, "e3_rad": -0.5, "rho_1_m": 2.25,
