@@ -1,1 +1,1 @@
-cohelm_library(cohelm_stickmap SOURCES stick_map.cpp)
+cohelm_library(cohelm_stickmap SOURCES stick_map.cpp guidance_range.cpp)

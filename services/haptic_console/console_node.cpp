@@ -23,6 +23,7 @@
 #include "common/dds/json.hpp"
 #include "common/dds/typed.hpp"
 #include "common/dds/waitset.hpp"
+#include "common/stickmap/guidance_range.hpp"
 #include "services/haptic_console/core/population.hpp"
 #include "services/haptic_console/core/rng.hpp"
 
@@ -772,9 +773,10 @@ class ConsoleNode {
     guidance_r_.take_each([&](const GuidanceMsg& m, const dds_sample_info_t&) {
       const double t = runtime::mono_s();  // receipt time: the loop judges staleness by it
       if (!dds::all_finite(m)) return drop(Fault::kGuidance, "non-finite field", now_s);
-      if (m.kp_n_rad < 0.0 || m.kd_n_s_rad < 0.0 || m.blend < 0.0 || m.blend > 1.0 ||
-          std::abs(m.phi_d_rad) > 3.2)
-        return drop(Fault::kGuidance, "out-of-range gain, blend or phi_d", now_s);
+      // The ranges control publishes within (one definition, common/stickmap).
+      const std::string_view bad =
+          stickmap::guidance_out_of_range(m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.blend);
+      if (!bad.empty()) return drop(Fault::kGuidance, "out-of-range " + std::string(bad), now_s);
       inbox_.guidance = GuidanceSample{t, m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.active, m.blend};
     });
     status_r_.take_each([&](const StatusMsg& m, const dds_sample_info_t&) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <limits>
+#include "common/stickmap/guidance_range.hpp"
 #include "common/stickmap/stick_map.hpp"
 
 using namespace cohelm::stickmap;
@@ -37,4 +39,17 @@ TEST(StickMap, RoundingMakesItC1AtTheDeadBandEdge) {
   EXPECT_LT(slope_at_edge, 1e-4);  // starts with zero slope
   const StickShape lin{0.5, 0.35, 0.02, 0.0};
   EXPECT_NEAR((yaw_rate(0.02 + eps, lin) - yaw_rate(0.02, lin)) / eps, 0.5 / 0.33, 1e-4);
+}
+
+TEST(GuidanceRange, NamesTheFieldOutOfRange) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(guidance_out_of_range(0.3, 4.0, 0.1, 1.0), "");
+  EXPECT_EQ(guidance_out_of_range(-kGuidancePhiMaxRad, 0.0, 0.0, 0.0), "");
+  EXPECT_EQ(guidance_out_of_range(3.3, 4.0, 0.1, 1.0), "phi_d_rad");
+  EXPECT_EQ(guidance_out_of_range(kNaN, 4.0, 0.1, 1.0), "phi_d_rad");
+  EXPECT_EQ(guidance_out_of_range(0.0, -1e-9, 0.1, 1.0), "kp_n_rad");
+  EXPECT_EQ(guidance_out_of_range(0.0, 4.0, -1e-9, 1.0), "kd_n_s_rad");
+  EXPECT_EQ(guidance_out_of_range(0.0, 4.0, 0.1, 1.0 + 2e-16 * 10), "blend");
+  EXPECT_EQ(guidance_out_of_range(0.0, 4.0, 0.1, -1e-300), "blend");
+  EXPECT_EQ(guidance_out_of_range(0.0, 4.0, 0.1, kNaN), "blend");
 }

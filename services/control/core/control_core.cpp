@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/geometry/frames.hpp"
+#include "common/stickmap/guidance_range.hpp"
 #include "services/control/core/smooth_step.hpp"
 #include "services/control/core/stick_map.hpp"
 
@@ -185,8 +186,11 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
   st.law_saturated = law.saturated;
   st.source = source_;
 
-  if (!all_finite(out)) {
-    // Unreachable with checked inputs; kept so that no path can send a NaN to a thruster.
+  const GuidanceOut& gd = out.guidance;
+  if (!all_finite(out) ||
+      !stickmap::guidance_out_of_range(gd.phi_d_rad, gd.kp_n_rad, gd.kd_n_s_rad, gd.blend).empty()) {
+    // Unreachable with checked inputs; kept so that no path can send a NaN to a thruster
+    // or a guidance sample the console would drop.
     ControlOutputs zero;
     zero.command.mode = mode_;
     zero.status.mode = mode_;

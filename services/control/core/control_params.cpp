@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/geometry/frames.hpp"
+#include "common/stickmap/guidance_range.hpp"
 
 namespace cohelm::control {
 namespace {
@@ -51,7 +52,7 @@ std::string validate_params(const ControlParams& p) {
       {"speed_input_max_m_s", p.speed_input_max_m_s, 0.0, 5.0, true},
       {"e2_input_max_m", p.e2_input_max_m, 0.0, 20.0, true},
       {"rho_input_max_1_m", p.rho_input_max_1_m, 0.0, 100.0, true},
-      {"phi_input_max_rad", p.phi_input_max_rad, p.phi_max_rad, 3.2, false},
+      {"phi_input_max_rad", p.phi_input_max_rad, p.phi_max_rad, stickmap::kGuidancePhiMaxRad, false},
   };
   for (const Rule& r : rules) {
     if (!in_range(r.value, r.lo, r.hi, r.open_lo)) {

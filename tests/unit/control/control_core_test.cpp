@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/stickmap/guidance_range.hpp"
 #include "services/control/core/control_core.hpp"
 #include "services/control/core/stick_map.hpp"
 #include "tests/unit/control/kinematics.hpp"
@@ -338,6 +339,41 @@ TEST(ControlCore, BlendIsC2AtItsEnds) {
     EXPECT_NEAR(d2, 0.0, 1e-3);
   }
   EXPECT_NEAR((blend_profile(0.5 + h) - blend_profile(0.5 - h)) / (2 * h), 15.0 / 8.0, 1e-6);
+}
+
+TEST(ControlCore, GuidanceStaysInsideTheConsolesRangesAtAnyStep) {
+  // The console dropped guidance samples as "out-of-range gain, blend or phi_d": the
+  // quintic rounds to up to 2e-15 above 1 for sigma just below 1, which a variable step
+  // (a shaped tether, or the event-driven node) reaches. Before the clamp 4127 of these
+  // 25 million phases gave a blend > 1.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> near_one(0.99, 1.0);
+  int bad = 0;
+  for (int i = 0; i < 2'000'000; ++i) {
+    if (!stickmap::guidance_out_of_range(0.0, 0.0, 0.0, blend_profile(near_one(rng))).empty()) ++bad;
+  }
+  EXPECT_EQ(bad, 0);
+  // The core itself, stepped 1-20 ms apart through repeated hand-overs.
+  const ControlParams p;
+  ControlCore core(p);
+  std::uniform_real_distribution<double> dt_s(0.001, 0.02);
+  std::int64_t t = 0;
+  int outputs = 0;
+  int active = 0;
+  for (int i = 0; i < 200'000; ++i) {
+    t += at(dt_s(rng));
+    const bool valid = (i / 300) % 2 == 0;  // path valid for a few seconds, then lost
+    const ControlOutputs o =
+        core.step(inputs(op_at(t, 0.2, 0.1 * std::sin(i * 1e-3)), path_at(t, 0.1, 0.3, 0.5, valid), t), t);
+    const GuidanceOut& g = o.guidance;
+    const std::string_view field =
+        stickmap::guidance_out_of_range(g.phi_d_rad, g.kp_n_rad, g.kd_n_s_rad, g.blend);
+    EXPECT_TRUE(field.empty()) << field << " at step " << i;
+    ++outputs;
+    if (g.blend == 1.0) ++active;
+  }
+  EXPECT_EQ(outputs, 200'000);
+  EXPECT_GT(active, 1000);  // the blend really reached 1 many times
 }
 
 TEST(ControlCore, PathBackDuringFadeOutWaitsForZeroThenBlendsIn) {
