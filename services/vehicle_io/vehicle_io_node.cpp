@@ -289,6 +289,11 @@ class Node {
       const bool changed = note_failsafe(g);
       be_.apply({g.setpoint.u_m_s, g.setpoint.v_m_s, g.setpoint.r_rad_s, g.failsafe ? -1.0 : depth_target_m_},
                 gate_.armed());
+      if (accepted_seq_ != applied_seq_ && !g.failsafe) {
+        // The latency budget's last hop: when the newest accepted command reached the backend.
+        applied_seq_ = accepted_seq_;
+        applied_ns_ = dds::now_ns();
+      }
       be_.advance(dt_s * rate_factor_, dds::now_ns());
 
       if (truth_w_ && truth_due.due()) publish_truth();
@@ -417,6 +422,7 @@ class Node {
       }
       if (why == nullptr) {
         depth_target_m_ = c.depth_m;
+        accepted_seq_ = c.seq;
         if (burst_ > 0) ctx_.log().info("control/command valid again after {} dropped", burst_);
         burst_ = 0;
         return;
@@ -478,6 +484,8 @@ class Node {
     s.battery_v = m.battery_v;
     s.commands_applied = applied();
     s.commands_dropped = dropped();
+    s.command_seq = applied_seq_;
+    s.command_applied_ns = applied_ns_;
     state_w_.write(s);
   }
 
@@ -583,6 +591,9 @@ class Node {
   sim::FailsafeReason last_reason_{sim::FailsafeReason::kNoCommand};
   bool have_start_{false};
   int64_t last_start_stamp_ns_{0};
+  uint32_t accepted_seq_{0};  // seq of the newest command the gate accepted
+  uint32_t applied_seq_{0};   // ... and of the one last handed to the backend, at applied_ns_
+  int64_t applied_ns_{0};
   uint32_t last_start_index_{0};
 
   std::thread camera_thread_;

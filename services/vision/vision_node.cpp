@@ -435,6 +435,7 @@ class VisionNode {
 
     PathMsg m{};
     m.frame_stamp_ns = im.stamp_ns;
+    m.frame_recv_ns = recv_wall_ns;
     m.frame_seq = im.seq;
     m.valid = o.valid;
     m.status = static_cast<cohelm_perception_ObservationStatus>(o.status);
