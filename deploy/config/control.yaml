@@ -1,7 +1,8 @@
 # control configuration
 # Every key with its default; each comment gives range, unit and meaning.
 control:
-  rate_hz: 50  # [5, 500] Hz; control cycle and publication rate of command, guidance and status; the period must be at most half of timeouts.operator_timeout_s
+  rate_hz: 50  # [5, 500] Hz; floor rate of the control step: a step (and command, guidance, status) at least this often even without new input; the period must be at most half of timeouts.operator_timeout_s
+  max_rate_hz: 1000  # [5, 2000] Hz; ceiling of the step and publication rate: a new path observation or operator input triggers a step at once unless the last one is less than 1/max_rate_hz ago; at least rate_hz (equal: purely periodic)
   default_mode: "mc"  # one of: mc cc; mode after start; OperatorInput.mode_request switches it at run time
   depth_setpoint_m: -1  # [-1, 300] m; depth setpoint sent with every command, positive down; < 0 sends -1: hold the current depth
   fault_log_quiet_s: 1  # [0.05, 600] s; a rejected-input fault (topic, kind, field) is logged once per burst; a burst ends after this long without that fault (every dropped sample is counted in status.inputs_dropped)

@@ -24,8 +24,12 @@ namespace cohelm::control {
 
 void describe(config::Binder& b, Config& c) {
   b.num("control.rate_hz", c.rate_hz, 5.0, 500.0, "Hz",
-        "control cycle and publication rate of command, guidance and status; the period must be at most "
-        "half of timeouts.operator_timeout_s");
+        "floor rate of the control step: a step (and command, guidance, status) at least this often even "
+        "without new input; the period must be at most half of timeouts.operator_timeout_s");
+  b.num("control.max_rate_hz", c.max_rate_hz, 5.0, 2000.0, "Hz",
+        "ceiling of the step and publication rate: a new path observation or operator input triggers a "
+        "step at once unless the last one is less than 1/max_rate_hz ago; at least rate_hz (equal: purely "
+        "periodic)");
   b.text("control.default_mode", c.default_mode,
          "mode after start; OperatorInput.mode_request switches it at run time", {"mc", "cc"});
   b.num("control.depth_setpoint_m", c.depth_setpoint_m, -1.0, 300.0, "m",
@@ -136,6 +140,10 @@ ControlParams core_params(const Config& c) {
                               " Hz is too slow for timeouts.operator_timeout_s = " +
                               std::to_string(p.operator_timeout_s) + " s (period at most half the timeout)");
   }
+  if (c.max_rate_hz < c.rate_hz) {
+    throw config::ConfigError("control.max_rate_hz: " + std::to_string(c.max_rate_hz) +
+                              " Hz is below control.rate_hz = " + std::to_string(c.rate_hz) + " Hz");
+  }
   return p;
 }
 
@@ -232,47 +240,75 @@ class ControlNode {
         cmd_w_(ctx.participant(), cfg.topics.control_command, dds::Profile::Command, cfg.qos),
         guidance_w_(ctx.participant(), cfg.topics.control_guidance, dds::Profile::Command, cfg.qos),
         status_w_(ctx.participant(), cfg.topics.control_status, dds::Profile::Sensor, cfg.qos),
-        bursts_(cfg.fault_log_quiet_s),
-        cycle_ms_(static_cast<std::size_t>(std::ceil(cfg.rate_hz)), 0.0) {}
+        bursts_(cfg.fault_log_quiet_s) {}
 
   int spin() {
     const ControlParams& p = core_.params();
     ctx_.log().info(
-        "mode {} at {} Hz; operator timeout {} s, path {} s, vehicle {} s; depth {}",
-        mode_name(p.initial_mode), cfg_.rate_hz, p.operator_timeout_s, p.path_timeout_s, p.vehicle_timeout_s,
+        "mode {}, a step on every new input (at most {} Hz) and at least {} Hz; operator timeout {} s, path "
+        "{} s, vehicle {} s; depth {}",
+        mode_name(p.initial_mode), cfg_.max_rate_hz, cfg_.rate_hz, p.operator_timeout_s, p.path_timeout_s,
+        p.vehicle_timeout_s,
         cfg_.depth_setpoint_m < 0.0 ? std::string("hold") : std::to_string(cfg_.depth_setpoint_m) + " m");
-    runtime::RateLoop loop(cfg_.rate_hz);
-    std::uint64_t overruns_seen = 0;
-    while (loop.next(ctx_)) {
-      const std::int64_t now_ns = runtime::mono_ns();
-      const double now_s = static_cast<double>(now_ns) * 1e-9;
-      // The window is one cycle long, so work_max_ms is the previous cycle's work time.
-      runtime::CycleStats& st = loop.stats();
-      cycle_ms_[cycle_i_] = st.work_max_ms;
-      cycle_i_ = (cycle_i_ + 1) % cycle_ms_.size();
-      if (st.overruns > overruns_seen &&
-          bursts_.first_of_burst({Source::kLoop, InputFault::kNone, "cycle"}, now_s)) {
-        ctx_.log().warn("control cycle overran its {:.1f} ms period: {:.2f} ms ({} overruns so far)",
-                        loop.period_s() * 1e3, st.work_max_ms, st.overruns);
+    dds::WaitSet ws(ctx_.participant());
+    ws.attach(ctx_.stop_condition(), 0);
+    ws.attach(op_r_.data_condition(), 1);
+    ws.attach(path_r_.data_condition(), 2);
+    const auto period_ns = static_cast<std::int64_t>(1e9 / cfg_.rate_hz);
+    const auto min_gap_ns = static_cast<std::int64_t>(1e9 / cfg_.max_rate_hz);
+    std::int64_t last_step_ns = runtime::mono_ns();
+    bool pending = false;  // a new input is waiting for the rate ceiling
+    while (!ctx_.stopping()) {
+      const std::int64_t due_ns = last_step_ns + (pending ? min_gap_ns : period_ns);
+      std::int64_t now_ns = runtime::mono_ns();
+      if (now_ns < due_ns) {
+        ws.wait(std::chrono::nanoseconds(due_ns - now_ns));
+        if (ctx_.stopping()) break;
+        now_ns = runtime::mono_ns();
       }
-      overruns_seen = st.overruns;
-      st.reset_window();
-
-      drain(prev_drain_ns_, now_s);
+      const double now_s = static_cast<double>(now_ns) * 1e-9;
+      pending = drain(prev_drain_ns_, now_s) || pending;
       prev_drain_ns_ = now_ns;
+      const bool floor_due = now_ns - last_step_ns >= period_ns;
+      if (!floor_due && !(pending && now_ns - last_step_ns >= min_gap_ns)) continue;
+      pending = false;
+      last_step_ns = now_ns;
       watch_endpoints();
       const ControlOutputs out = core_.step(in_, now_ns);
       publish(out, now_s);
       log_changes(out.status);
+      account_cycle(now_ns, now_s, period_ns);
     }
     return 0;
   }
 
  private:
+  // Work time of the step that started at start_ns; cycle_max_ms is the longest of the
+  // current and the previous one-second window.
+  void account_cycle(std::int64_t start_ns, double now_s, std::int64_t period_ns) {
+    const std::int64_t end_ns = runtime::mono_ns();
+    const double work_ms = static_cast<double>(end_ns - start_ns) * 1e-6;
+    if (start_ns - window_start_ns_ >= 1'000'000'000) {
+      prev_window_max_ms_ = window_max_ms_;
+      window_max_ms_ = 0.0;
+      window_start_ns_ = start_ns;
+    }
+    window_max_ms_ = std::max(window_max_ms_, work_ms);
+    if (end_ns - start_ns > period_ns) {
+      ++overruns_;
+      if (bursts_.first_of_burst({Source::kLoop, InputFault::kNone, "cycle"}, now_s)) {
+        ctx_.log().warn("control step overran the {:.1f} ms floor period: {:.2f} ms ({} overruns so far)",
+                        static_cast<double>(period_ns) * 1e-6, work_ms, overruns_);
+      }
+    }
+  }
+
   // Takes everything that arrived since the previous drain. recv_ns: that drain's time,
-  // a lower bound of every such sample's arrival (see the header).
-  void drain(std::int64_t recv_ns, double now_s) {
+  // a lower bound of every such sample's arrival (see the header). True when a new
+  // operator input or path observation was accepted: that triggers a step.
+  bool drain(std::int64_t recv_ns, double now_s) {
     const ControlParams& p = core_.params();
+    bool fresh_input = false;
     op_r_.take_each([&](const OperatorMsg& m, const dds_sample_info_t& si) {
       InputCheck c = first_bad_field(m);
       const OperatorSample s = c.ok() ? to_sample(m, recv_ns) : OperatorSample{};
@@ -280,6 +316,7 @@ class ControlNode {
       if (!c.ok()) return drop(Source::kOperator, c, now_s);
       in_.op = s;
       op_writer_ = si.publication_handle;
+      fresh_input = true;
     });
     path_r_.take_each([&](const PathMsg& m, const dds_sample_info_t& si) {
       InputCheck c = first_bad_field(m);
@@ -288,6 +325,9 @@ class ControlNode {
       if (!c.ok()) return drop(Source::kPath, c, now_s);
       in_.path = s;
       path_writer_ = si.publication_handle;
+      path_frame_stamp_ns_ = m.frame_stamp_ns;
+      path_frame_seq_ = m.frame_seq;
+      fresh_input = true;
     });
     vehicle_r_.take_each([&](const VehicleMsg& m, const dds_sample_info_t&) {
       const InputCheck c = first_bad_field(m);
@@ -300,6 +340,7 @@ class ControlNode {
       if (!c.ok()) return drop(Source::kMission, c, now_s);
       on_mission(m);
     });
+    return fresh_input;
   }
 
   void drop(Source src, const InputCheck& c, double now_s) {
@@ -372,6 +413,7 @@ class ControlNode {
                       (sm.last_publication_handle == writer || sm.current_count == 0);
     if (!died && !left) return;
     latest.reset();
+    if constexpr (std::is_same_v<S, PathSample>) path_frame_stamp_ns_ = path_frame_seq_ = 0;
     ctx_.log().info("{}: the writer of the last sample is {}; the sample is discarded", reader.topic_name(),
                     died ? "not alive" : "gone");
   }
@@ -395,6 +437,10 @@ class ControlNode {
     cmd.omega_rad_s = o.command.omega_rad_s;
     cmd.depth_m = cfg_.depth_setpoint_m >= 0.0 ? cfg_.depth_setpoint_m : -1.0;
     cmd.mode = static_cast<cohelm_control_Mode>(o.command.mode);
+    // The frame behind the observation the step used (0 when there is none).
+    const bool have_path = in_.path.has_value();
+    cmd.frame_stamp_ns = have_path ? path_frame_stamp_ns_ : 0;
+    cmd.frame_seq = have_path ? path_frame_seq_ : 0;
 
     cohelm_control_HapticGuidance g{};
     g.stamp_ns = stamp;
@@ -403,6 +449,8 @@ class ControlNode {
     g.kd_n_s_rad = o.guidance.kd_n_s_rad;
     g.active = o.guidance.active;
     g.blend = o.guidance.blend;
+    g.frame_stamp_ns = cmd.frame_stamp_ns;
+    g.frame_seq = cmd.frame_seq;
 
     const StatusOut& s = o.status;
     cohelm_control_ControlStatus st{};
@@ -421,7 +469,7 @@ class ControlNode {
     st.e3_rad = s.e3_rad;
     st.rho_1_m = s.rho_1_m;
     st.inputs_dropped = dropped_;
-    st.cycle_max_ms = *std::max_element(cycle_ms_.begin(), cycle_ms_.end());
+    st.cycle_max_ms = std::max(window_max_ms_, prev_window_max_ms_);
 
     // Write all three even when one fails.
     bool ok = cmd_w_.write(cmd);
@@ -465,8 +513,12 @@ class ControlNode {
   BurstLimiter bursts_;
   std::uint32_t dropped_{0};
   std::uint32_t seq_{0};
-  std::vector<double> cycle_ms_;  // work time of the last second's cycles, ring
-  std::size_t cycle_i_{0};
+  std::int64_t path_frame_stamp_ns_{0};  // frame_stamp_ns / frame_seq of in_.path
+  std::uint32_t path_frame_seq_{0};
+  std::int64_t window_start_ns_{0};  // cycle_max_ms: one-second windows of step work time
+  double window_max_ms_{0.0};
+  double prev_window_max_ms_{0.0};
+  std::uint64_t overruns_{0};
   std::optional<Mode> last_mode_;
   std::optional<AssistReason> last_reason_;
 };

@@ -1,15 +1,24 @@
 // The control node: the DDS shell around ControlCore (core/control_core.hpp).
 //
-// Every cycle (control.rate_hz, 50 Hz by default, on a RateLoop) it takes what arrived on
-// vision/path, operator/input, vehicle/state and mission/path, checks each sample (a
-// non-finite or out-of-range one is dropped, counted, and logged once per burst of that
-// fault kind), keeps the latest accepted sample of each topic, calls ControlCore::step()
-// and publishes control/command, control/guidance and control/status.
+// Event-driven with a periodic floor. The node blocks on one waitset (the read conditions
+// of vision/path and operator/input, and the stop condition). Whenever it wakes it takes
+// what arrived on vision/path, operator/input, vehicle/state and mission/path and checks
+// each sample (a non-finite or out-of-range one is dropped, counted, and logged once per
+// burst of that fault kind), keeping the latest accepted sample of each topic. A newly
+// accepted path observation or operator input triggers a step at once: ControlCore::step()
+// and control/command, control/guidance and control/status are published. Steps are at
+// least 1/control.max_rate_hz apart (an input arriving sooner is stepped on at that
+// moment, coalesced with whatever else arrived), and at most 1/control.rate_hz apart: the
+// periodic floor keeps the dead man, the staleness checks and the hand-over blend running
+// when no input comes. max_rate_hz = rate_hz gives the former purely periodic loop.
 //
 // Staleness is judged by receive time on CLOCK_MONOTONIC, never by the sender's stamp. A
-// sample taken in a cycle arrived after the previous cycle's drain, so it is stamped with
-// that earlier drain time: its age is overestimated by at most one period and never
-// underestimated, so a sample that waited out a stalled cycle is not fed as fresh.
+// sample taken at a wake-up arrived after the previous drain, so it is stamped with that
+// earlier drain time: its age is overestimated by at most one period and never
+// underestimated, so a sample that waited out a stalled node is not fed as fresh.
+//
+// The command and the guidance carry frame_stamp_ns / frame_seq of the observation the
+// step used (0 when none), so each hop can be timed from the camera's capture.
 //
 // Single-threaded: run() owns every reader, writer and the core on the calling thread.
 #pragma once
@@ -25,9 +34,13 @@
 namespace cohelm::control {
 
 struct Config {
-  /// Control cycle and publication rate of all three outputs. Default 50, range [5, 500], Hz;
-  /// the period must be at most half of timeouts.operator_timeout_s.
+  /// Floor rate of the control step (a step at least this often, even without input).
+  /// Default 50, range [5, 500], Hz; the period must be at most half of
+  /// timeouts.operator_timeout_s.
   double rate_hz{50.0};
+  /// Ceiling of the step and publication rate of all three outputs, however fast inputs
+  /// arrive. Default 1000, range [5, 2000], Hz; at least rate_hz (equal: purely periodic).
+  double max_rate_hz{1000.0};
   /// Mode after start: "mc" or "cc". Default "mc". Overrides law.initial_mode.
   std::string default_mode{"mc"};
   /// VelocityCommand.depth_m sent with every command; < 0 sends -1 (hold the current depth).

@@ -12,3 +12,5 @@ cohelm_test(it_control_inputs SOURCES inputs_test.cpp LIBS control_it_bus DOMAIN
 add_dependencies(it_control_deadman control cohelm-topic)
 add_dependencies(it_control_assist control)
 add_dependencies(it_control_inputs control)
+cohelm_test(it_control_latency SOURCES latency_test.cpp LIBS control_it_bus DOMAIN 23 TIMEOUT 180)
+add_dependencies(it_control_latency control)

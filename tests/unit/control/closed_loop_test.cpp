@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 #include "services/control/core/path_following_law.hpp"
@@ -34,15 +35,30 @@ struct RunResult {
   double final_e3{0.0};
 };
 
+// The step lengths of the event-driven node: a step on every new input, at most
+// 1/max_rate_hz and at least 1/rate_hz apart. Null: the fixed 20 ms cycle.
+struct StepJitter {
+  std::mt19937 rng{7};
+  std::uniform_real_distribution<double> dt_s{0.001, kDt};
+  double min_s{1.0}, max_s{0.0};
+  double next() {
+    const double d = dt_s(rng);
+    min_s = std::min(min_s, d);
+    max_s = std::max(max_s, d);
+    return d;
+  }
+};
+
 RunResult simulate(const geometry::Path& path, double s0, double e2_0, double e3_0, double V,
-                   double duration_s, const ControlParams& p) {
+                   double duration_s, const ControlParams& p, StepJitter* jitter = nullptr) {
   RunResult run;
   geometry::Pose2 q = test::pose_with_error(path, s0, e2_0, e3_0);
   double s = s0;
   double v0_prev = -1.0;
   double omega_prev = 0.0;
-  const int steps = static_cast<int>(duration_s / kDt);
-  for (int k = 0; k <= steps; ++k) {
+  double t = 0.0;
+  for (int k = 0; t <= duration_s + 1e-9; ++k) {
+    const double dt = jitter != nullptr ? jitter->next() : kDt;
     const test::LateralError m = test::lateral_axis_error(path, q, s);
     if (!m.ok) {
       run.measured = false;
@@ -58,15 +74,16 @@ RunResult simulate(const geometry::Path& path, double s0, double e2_0, double e3
       if (clean) run.v0_rise_clean = std::max(run.v0_rise_clean, rise);
     }
     if (law.saturated) ++run.saturated_cycles;
-    if (k > 2 * steps / 3) run.late_du_max = std::max(run.late_du_max, std::abs(omega - omega_prev));
+    if (t > 2.0 * duration_s / 3.0) run.late_du_max = std::max(run.late_du_max, std::abs(omega - omega_prev));
     omega_prev = omega;
     v0_prev = law.v0;
     const bool in = std::abs(m.e2_m) < kConvergedE2 && std::abs(m.e3_rad) < kConvergedE3;
     if (!in) run.settle_s = -1.0;
-    if (in && run.settle_s < 0.0) run.settle_s = k * kDt;
+    if (in && run.settle_s < 0.0) run.settle_s = t;
     run.final_e2 = m.e2_m;
     run.final_e3 = m.e3_rad;
-    q = test::integrate(q, {V * std::cos(law.beta_rad), V * std::sin(law.beta_rad), omega}, kDt);
+    q = test::integrate(q, {V * std::cos(law.beta_rad), V * std::sin(law.beta_rad), omega}, dt);
+    t += dt;
   }
   return run;
 }
@@ -81,11 +98,12 @@ struct Summary {
 };
 
 // 7 x 9 initial conditions, |e2| <= 0.5 m, |e3| <= 60 deg.
-Summary sweep(const geometry::Path& path, double s0, double V, double duration_s, const ControlParams& p) {
+Summary sweep(const geometry::Path& path, double s0, double V, double duration_s, const ControlParams& p,
+              StepJitter* jitter = nullptr) {
   Summary sum;
   for (double e2 : {-0.5, -0.3, -0.1, 0.0, 0.1, 0.3, 0.5}) {
     for (double e3 : {-60.0, -40.0, -20.0, -5.0, 0.0, 5.0, 20.0, 40.0, 60.0}) {
-      const RunResult r = simulate(path, s0, e2, e3 * kDeg, V, duration_s, p);
+      const RunResult r = simulate(path, s0, e2, e3 * kDeg, V, duration_s, p, jitter);
       EXPECT_TRUE(r.measured) << "e2 " << e2 << " e3 " << e3;
       ++sum.runs;
       if (r.settle_s >= 0.0) ++sum.settled;
@@ -183,6 +201,32 @@ TEST(ClosedLoop, ReversingConverges) {
     EXPECT_LT(s.worst_settle_s, 12.0);
     EXPECT_LE(s.worst_clean_rise, kV0Rounding);
     EXPECT_LE(s.worst_v0_rise, kV0Bridge);
+  }
+}
+
+TEST(ClosedLoop, VariableStepOfTheEventDrivenNodeSettlesAsTheFixedStep) {
+  // The node steps on every new input: steps 1-20 ms apart (uniform, seeded) instead of
+  // a fixed 20 ms. The law is a static feedback of the errors measured at the step, so a
+  // shorter step only holds each command for less time. The same claims as above hold,
+  // and the worst settling moves by less than 1 s against the fixed step.
+  const ControlParams p;
+  struct Case {
+    geometry::Path path;
+    double s0;
+  };
+  for (const Case& c : {Case{line(), 0.5}, Case{arc(1.0 / 1.5), 0.3}, Case{arc(-1.0 / 1.5), 0.3}}) {
+    StepJitter jitter;
+    const Summary fixed = sweep(c.path, c.s0, 0.2, 30.0, p);
+    const Summary var = sweep(c.path, c.s0, 0.2, 30.0, p, &jitter);
+    std::printf("steps %.1f-%.1f ms: worst settling %.2f s (fixed 20 ms: %.2f s)\n", jitter.min_s * 1e3,
+                jitter.max_s * 1e3, var.worst_settle_s, fixed.worst_settle_s);
+    EXPECT_LT(jitter.min_s, 0.002);
+    EXPECT_GT(jitter.max_s, 0.018);
+    EXPECT_EQ(var.settled, 63);
+    EXPECT_LT(var.worst_settle_s, 12.0);
+    EXPECT_LT(std::abs(var.worst_settle_s - fixed.worst_settle_s), 1.0);
+    EXPECT_LE(var.worst_v0_rise, kV0Bridge);
+    EXPECT_LE(var.worst_clean_rise, kV0Rounding);
   }
 }
 
