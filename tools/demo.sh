@@ -3,7 +3,8 @@
 # Starts vehicle_io (sim), vision, control, haptic_console (simulated operator) and the
 # recorder; runs the scenario once in MC and once in CC with the same simulated participant;
 # stops every process cleanly; writes runs/<stamp>/ (runs/latest points to it) with the logs,
-# the recording, summary.json and report.md with plots; prints a summary table.
+# the recording, summary.json and report.md with plots and the latency budget (latency.md,
+# latency.json, figures/latency.png); prints the latency table and a summary table.
 #   ./cohelm demo [--display] [--scenario NAME] [--participant N] [--seed S] [--out DIR]
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -106,6 +107,19 @@ stop_all || services_rc=$?
 
 if ! "$PY" "$ROOT/tools/analyze.py" "$out" >"$out/logs/analyze.log" 2>&1; then
   echo "demo: the report could not be made:" >&2; cat "$out/logs/analyze.log" >&2; exit 1
+fi
+# The latency budget from camera to thrusters (tools/latency.py), appended to the report.
+if "$PY" "$ROOT/tools/latency.py" "$out" --plot "$out/figures/latency.png" --json "$out/latency.json" \
+  >"$out/latency.md" 2>"$out/logs/latency.log"; then
+  {
+    printf '\n## Latency budget, camera to thrusters\n\n'
+    printf 'Per hop from the recording (`./cohelm latency %s`), all stamps CLOCK_REALTIME on this machine.\n\n' "$out"
+    tail -n +3 "$out/latency.md"
+    printf '\n![latency per hop](figures/latency.png)\n'
+  } >>"$out/report.md"
+  tail -n +3 "$out/latency.md"
+else
+  echo "demo: the latency budget could not be made:" >&2; cat "$out/logs/latency.log" >&2; exit 1
 fi
 "$PY" "$ROOT/tools/analyze.py" "$out" --summary-only
 echo "demo: report $out/report.md"

@@ -63,6 +63,16 @@ class Demo(unittest.TestCase):
         self.assertTrue((self.run_dir / "report.md").exists())
         self.assertTrue(any((self.run_dir / "figures").glob("*.png")))
 
+    def test_report_has_the_latency_budget(self):
+        report = (self.run_dir / "report.md").read_text()
+        self.assertIn("## Latency budget, camera to thrusters", report)
+        self.assertTrue((self.run_dir / "figures" / "latency.png").exists())
+        hops = {h["hop"]: h for h in json.loads((self.run_dir / "latency.json").read_text())}
+        total = hops["capture -> control/command (total)"]
+        self.assertGreater(total["n"], 100)  # the commands carry their source frame
+        self.assertTrue(0.0 < total["p50_ms"] < 1000.0, total)
+        self.assertGreater(hops["control/command -> applied by vehicle_io"]["n"], 100)
+
     def test_recording_holds_every_stream(self):
         rec = self.run_dir / "recording"
         meta = json.loads((rec / "meta.json").read_text())

@@ -1,0 +1,123 @@
+"""The latency budget (cohelm_analysis.latency, tools/latency.py) on a small synthetic
+recording whose every hop is known: frames captured every 33 ms, received by vision
+2 ms later, observations 3 ms after that, the first command 0.5 ms later (and a second,
+operator-triggered one carrying the same frame 5 ms later), applied 4 ms after it."""
+
+import csv
+import json
+import subprocess
+import tempfile
+import unittest
+from pathlib import Path
+
+import numpy as np
+from analysis_test_paths import PYTHON, TOOLS_DIR
+from cohelm_analysis import latency
+
+MS = 1_000_000
+T0 = 1_797_000_000_000_000_000
+N = 50
+
+
+def write(path: Path, header, rows):
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def make_recording(root: Path, drop_column: str | None = None) -> Path:
+    rec = root / "recording"
+    rec.mkdir()
+    cam, obs, cmd, gd, st = [], [], [], [], []
+    seq = 0
+    for i in range(N):
+        cap = T0 + i * 33 * MS
+        cam.append([cap + 1 * MS, cap, i])
+        recv = cap + 2 * MS
+        pub = recv + 3 * MS
+        obs.append([pub + 100, pub, cap, i, recv])
+        seq += 1
+        first = pub + MS // 2
+        cmd.append([first + 100, first, seq, cap, i])
+        gd.append([first + MS // 5, first])
+        st.append([seq, first + 4 * MS])  # the first command's application
+        seq += 1
+        cmd.append([first + 5 * MS + 100, first + 5 * MS, seq, cap, i])  # same frame, later
+        st.append([seq, first + 9 * MS])
+    write(rec / "camera_image.csv", ["recv_ns", "stamp_ns", "seq"], cam)
+    obs_header = ["recv_ns", "stamp_ns", "frame_stamp_ns", "frame_seq", "frame_recv_ns"]
+    if drop_column:
+        i = obs_header.index(drop_column)
+        obs_header.pop(i)
+        obs = [r[:i] + r[i + 1:] for r in obs]
+    write(rec / "vision_path.csv", obs_header, obs)
+    write(rec / "control_command.csv", ["recv_ns", "stamp_ns", "seq", "frame_stamp_ns", "frame_seq"], cmd)
+    write(rec / "control_guidance.csv", ["recv_ns", "stamp_ns"], gd)
+    write(rec / "vehicle_state.csv", ["command_seq", "command_applied_ns"], st)
+    return rec
+
+
+class Budget(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.root = Path(self.tmp.name)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_every_hop_is_measured_from_its_own_stamps(self):
+        make_recording(self.root)
+        hops = {h.name: h.stats() for h in latency.hops(latency.recording_dir(self.root))}
+        expect = {
+            "capture -> camera/image at the recorder": 1.0,
+            "capture -> received by vision": 2.0,
+            "vision: received -> vision/path": 3.0,
+            "vision/path -> control/command": 0.5,  # the first command of the frame only
+            "control/command -> applied by vehicle_io": 4.0,
+            "control/guidance -> at the recorder": 0.2,
+            "capture -> control/command (total)": 5.5,
+            "capture -> applied (total)": 9.5,  # not the later command's 18.5 ms
+        }
+        self.assertEqual(set(hops), set(expect))
+        for name, ms in expect.items():
+            s = hops[name]
+            self.assertAlmostEqual(s["p50_ms"], ms, places=6, msg=name)
+            self.assertAlmostEqual(s["max_ms"], ms, places=6, msg=name)
+        self.assertEqual(hops["vision/path -> control/command"]["n"], N)
+        self.assertEqual(hops["control/command -> applied by vehicle_io"]["n"], 2 * N)  # both commands, 4 ms each
+        self.assertEqual(hops["capture -> applied (total)"]["n"], N)
+
+    def test_percentiles_and_table(self):
+        h = latency.Hop("x", np.arange(1, 101, dtype=float))
+        s = h.stats()
+        self.assertAlmostEqual(s["p50_ms"], 50.5)
+        self.assertAlmostEqual(s["p99_ms"], 99.01)
+        self.assertEqual(s["max_ms"], 100.0)
+        text = latency.table([h, latency.Hop("empty", np.zeros(0))])
+        self.assertIn("| x | 100 | 50.50 | 99.01 | 100.00 |", text)
+        self.assertIn("| empty | 0 | nan |", text)
+
+    def test_a_missing_column_is_named(self):
+        make_recording(self.root, drop_column="frame_recv_ns")
+        with self.assertRaisesRegex(latency.LatencyError, r"vision_path.csv: no column frame_recv_ns"):
+            latency.hops(latency.recording_dir(self.root))
+
+    def test_cli_prints_the_table_writes_plot_and_json_and_exits_2_on_bad_input(self):
+        make_recording(self.root)
+        png, js = self.root / "lat.png", self.root / "lat.json"
+        r = subprocess.run([PYTHON, str(TOOLS_DIR / "latency.py"), str(self.root), "--plot", str(png),
+                            "--json", str(js)], capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("| capture -> control/command (total) | 50 | 5.50 | 5.50 | 5.50 |", r.stdout)
+        self.assertGreater(png.stat().st_size, 1000)
+        self.assertEqual(len(json.loads(js.read_text())), 8)
+        r = subprocess.run([PYTHON, str(TOOLS_DIR / "latency.py"), str(self.root / "nothing")],
+                           capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("latency: error:", r.stderr)
+        self.assertIn("camera_image.csv: missing", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
