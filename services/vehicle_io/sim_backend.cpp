@@ -1,6 +1,7 @@
 #include "services/vehicle_io/sim_backend.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
@@ -11,20 +12,31 @@ namespace {
 // The camera must stay this far below the surface whatever depth is asked for: the
 // renderer needs a positive distance, and a real camera at the surface sees nothing.
 constexpr double kMinCameraDistanceM = 0.05;
+// Longest a grab waits for the next simulated state (a stalled or paused sim: the latest).
+constexpr auto kNextStateWait = std::chrono::milliseconds(50);
 }  // namespace
 
 SimCamera::SimCamera(const scenario::Scenario& sc, const SimBackendParams& p)
     : renderer_(sc, p.camera, p.render), jpeg_quality_(p.jpeg_quality), noise_seed_(p.noise_seed) {}
 
 void SimCamera::update(const geometry::Pose2& pose, double camera_distance_m, int64_t stamp_ns) {
-  std::lock_guard<std::mutex> lock(m_);
-  snap_ = Snapshot{pose, camera_distance_m, stamp_ns};
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    snap_ = Snapshot{pose, camera_distance_m, stamp_ns};
+    ++updates_;
+  }
+  updated_.notify_one();
 }
 
 bool SimCamera::grab(CameraFrame& out) {
   Snapshot s;
   {
-    std::lock_guard<std::mutex> lock(m_);
+    // Rendering the latest state at the camera's own tick made every frame up to one sim
+    // step (10 ms at 100 Hz) old before its render began: median 9.3 ms from stamp to
+    // subscriber in the demo. Waiting for the next step makes the render start at once.
+    std::unique_lock<std::mutex> lock(m_);
+    const uint64_t seen = updates_;
+    updated_.wait_for(lock, kNextStateWait, [&] { return updates_ != seen; });
     if (!snap_) return false;
     s = *snap_;
   }

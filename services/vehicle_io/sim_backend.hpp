@@ -9,6 +9,7 @@
 // snapshot that advance() and reset() refresh. The renderer itself is immutable.
 #pragma once
 
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -45,10 +46,14 @@ class SimCamera final : public CameraSource {
   /// Draws the surface texture (0.1-0.3 s). Throws std::invalid_argument as SurfaceRenderer.
   SimCamera(const scenario::Scenario& sc, const SimBackendParams& p);
 
+  /// Renders the first simulated state after the call (waiting up to 50 ms for the next
+  /// step, else the latest one), so the frame's stamp, the time of that state, is its
+  /// exposure and the render starts right after it.
   bool grab(CameraFrame& out) override;
   uint64_t errors() const override { return errors_; }
 
-  /// Called by the backend after each step: what the camera sees from, and when.
+  /// Called by the backend after each step: what the camera sees from, and when. Wakes a
+  /// grab() waiting for the next state.
   void update(const geometry::Pose2& pose, double camera_distance_m, int64_t stamp_ns);
 
  private:
@@ -62,7 +67,9 @@ class SimCamera final : public CameraSource {
   int jpeg_quality_;
   std::uint64_t noise_seed_;
   std::mutex m_;
+  std::condition_variable updated_;
   std::optional<Snapshot> snap_;  // guarded by m_
+  uint64_t updates_{0};           // guarded by m_: update() calls so far
   cv::Mat image_;                 // camera thread only
   uint32_t seq_{0};               // camera thread only
   uint64_t errors_{0};            // camera thread only

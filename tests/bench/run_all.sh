@@ -18,6 +18,8 @@ if [ -x "$BUILD/bin/bench_vision" ]; then
   section "vision: ms per frame beside raw apriltag and bare JPEG decode"
   "$BUILD/bin/bench_vision"
 fi
+section "latency: camera to thrusters, per hop, event-driven vs periodic control, ddsperf floor"
+"$ROOT/tests/bench/latency/run.sh" "$BUILD" 20
 if [ -x "$ROOT/tests/bench/haptic/run.sh" ]; then
   section "haptic: 1 kHz loop period jitter while the system runs"
   "$ROOT/tests/bench/haptic/run.sh" "$BUILD/bin"
