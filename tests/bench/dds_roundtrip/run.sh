@@ -18,19 +18,10 @@ kill "${pids[0]}"; wait "${pids[0]}" 2>/dev/null || true; pids=()
 echo "$ours"
 
 # ddsperf: K32 (seq, key, 24 octets = 32 bytes, close to VelocityCommand's 56), reliable.
-secs=$(( N / 15000 + 4 ))
-ddsperf -i "$COHELM_DOMAIN" -D $((secs + 2)) -T K32 pong waitset >/dev/null 2>&1 & pids+=($!)
-sleep 0.3
-out=$(ddsperf -i "$COHELM_DOMAIN" -D "$secs" -T K32 ping waitset 2>&1 || true)
-# Per-second lines carry "50% Xus" and "99% Yus"; skip the first second (discovery,
-# warm-up) and take the median over the seconds of each.
-per_sec=$(echo "$out" | awk '/ size [0-9]+ mean/ {m="";p=""; for(i=1;i<=NF;i++){if($i=="50%")m=$(i+1); if($i=="99%")p=$(i+1)}; gsub("us","",m); gsub("us","",p); print m, p}' | tail -n +2)
-[ -n "$per_sec" ] || { echo "ddsperf produced no latency lines:"; echo "$out"; exit 1; }
-median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
-# ddsperf reports half the round trip ((t_now - t_sent) / 2 in its process_pong); double
-# it so that both lines are round trips.
-dmed=$(echo "$per_sec" | awk '{print 2 * $1}' | median)
-dp99=$(echo "$per_sec" | awk '{print 2 * $2}' | median)
+# shellcheck source=../ddsperf.sh
+. "$ROOT/tests/bench/ddsperf.sh"
+read -r dmed dp99 < <(ddsperf_rtt "$COHELM_DOMAIN" $(( N / 15000 + 4 )) K32)
+[ -n "${dmed:-}" ] || exit 1
 echo "ddsperf ping/pong roundtrip (2 x its reported latency): median ${dmed} us  p99 ${dp99} us (medians over its 1-s reports)"
 omed=$(echo "$ours" | sed -E 's/.*median ([0-9.]+) us.*/\1/')
 awk -v a="$omed" -v b="$dmed" 'BEGIN { if (b > 0) printf "ratio cohelm_dds / ddsperf median: %.2f (target <= 1.2)\n", a / b }'

@@ -16,6 +16,8 @@ PY=/usr/bin/python3
 export CYCLONEDDS_URI="file://$ROOT/deploy/cyclonedds/loopback.xml"
 export COHELM_DOMAIN="${COHELM_DOMAIN:-92}"
 export COHELM_SOURCE_DIR="$ROOT"
+# shellcheck source=../ddsperf.sh
+. "$ROOT/tests/bench/ddsperf.sh"
 WORK="$(mktemp -d)"
 pids=()
 cleanup() {
@@ -58,19 +60,8 @@ chain periodic --set control.max_rate_hz=50
 # The floor: ddsperf round trip of a frame-sized sample (median JPEG size of the run).
 size=$(find "$WORK/event/recording/camera_image" -name '*.jpg' -printf '%s\n' 2>/dev/null | sort -n |
   awk '{a[NR]=$1} END {if (NR) print a[int((NR+1)/2)]; else print 18000}')
-fsecs=$((SECS / 2 + 4))
-ddsperf -i "$COHELM_DOMAIN" -D $((fsecs + 2)) -T KS pong waitset >/dev/null 2>&1 & pids+=($!)
-sleep 0.3
-dout=$(ddsperf -i "$COHELM_DOMAIN" -D "$fsecs" -T KS ping size "$size" waitset 2>&1 || true)
-wait "${pids[0]}" 2>/dev/null || true
-pids=()
-# Per-second lines carry "50% Xus" and "99% Yus" (half the round trip); skip the first
-# second and take the median over the others, doubled to a round trip.
-per_sec=$(echo "$dout" | awk '/ size [0-9]+ mean/ {m="";p=""; for(i=1;i<=NF;i++){if($i=="50%")m=$(i+1); if($i=="99%")p=$(i+1)}; gsub("us","",m); gsub("us","",p); print m, p}' | tail -n +2)
-[ -n "$per_sec" ] || { echo "ddsperf produced no latency lines:"; echo "$dout"; exit 1; }
-median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
-floor_us=$(echo "$per_sec" | awk '{print 2 * $1}' | median)
-floor99_us=$(echo "$per_sec" | awk '{print 2 * $2}' | median)
+read -r floor_us floor99_us < <(ddsperf_rtt "$COHELM_DOMAIN" $((SECS / 2 + 4)) KS "$size")
+[ -n "${floor_us:-}" ] || exit 1
 
 "$PY" - "$WORK/event/latency.json" "$WORK/periodic/latency.json" "$floor_us" "$floor99_us" "$size" <<'PYEOF'
 import json, sys
