@@ -208,6 +208,8 @@ TEST(ControlInputs, CrossFieldConfigRejectionsExitWith2NamingTheKey) {
       {"inputs.phi_input_max_rad=0.2", "inputs.phi_input_max_rad"},  // < phi_max_rad
       {"control.rate_hz=8", "control.rate_hz"},                      // 125 ms > 0.2 s / 2
       {"control.default_mode=auto", "control.default_mode"},
+      {"control.max_rate_hz=40", "control.max_rate_hz"},    // below rate_hz = 50
+      {"control.max_rate_hz=5000", "control.max_rate_hz"},  // [5, 2000]
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.set);
