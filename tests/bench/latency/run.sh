@@ -62,8 +62,11 @@ size=$(find "$WORK/event/recording/camera_image" -name '*.jpg' -printf '%s\n' 2>
   awk '{a[NR]=$1} END {if (NR) print a[int((NR+1)/2)]; else print 18000}')
 read -r floor_us floor99_us < <(ddsperf_rtt "$COHELM_DOMAIN" $((SECS / 2 + 4)) KS "$size")
 [ -n "${floor_us:-}" ] || exit 1
+# What the frame hop is made of: render and render + JPEG of the same 640x480 frames with
+# OpenCV's default threads (as vehicle_io), in the same run.
+render=$("$BIN/bench_render" u_path 200 2>/dev/null | awk '$1 == "640x480" && $2 == "default" && $3 == "render" {r = $4} $1 == "640x480" && $2 == "default" && $3 == "render+jpeg85" {j = $4} END {print r + 0, j + 0}')
 
-"$PY" - "$WORK/event/latency.json" "$WORK/periodic/latency.json" "$floor_us" "$floor99_us" "$size" <<'PYEOF'
+"$PY" - "$WORK/event/latency.json" "$WORK/periodic/latency.json" "$floor_us" "$floor99_us" "$size" $render <<'PYEOF'
 import json, sys
 ev = {h["hop"]: h for h in json.load(open(sys.argv[1]))}
 pe = {h["hop"]: h for h in json.load(open(sys.argv[2]))}
@@ -77,6 +80,13 @@ for name, h in ev.items():
     print(f"{name:44s} {h['n']:6d} {h['p50_ms']:8.2f} {h['p99_ms']:8.2f} {h['max_ms']:8.2f} "
           f"{h['p50_ms'] / floor_ms:9.1f}   {'':18s}{p.get('p50_ms', float('nan')):6.2f} "
           f"{p.get('p99_ms', float('nan')):6.2f}")
+render_ms, render_jpeg_ms = float(sys.argv[6]), float(sys.argv[7])
+cap = ev["capture -> received by vision"]["p50_ms"]
+rest = cap - render_jpeg_ms - floor_ms / 2
+print(f"capture -> received by vision, median {cap:.2f} ms = render {render_ms:.2f} + JPEG "
+      f"{render_jpeg_ms - render_ms:.2f} (bench_render medians) + DDS one way {floor_ms / 2:.3f} (half the floor) "
+      f"+ the rest {rest:.2f} ms (wake-ups, the reniced camera thread, scheduling"
+      + ("; < 0: the parts were timed at other moments of a loaded machine)" if rest < 0 else ")"))
 tot, obs = ev["capture -> control/command (total)"], ev["vision/path -> control/command"]
 print(f"target capture -> command p99 <= 10 ms: {tot['p99_ms']:.2f} ms "
       f"({'met' if tot['p99_ms'] <= 10 else 'NOT met'}; periodic {pe['capture -> control/command (total)']['p99_ms']:.2f} ms)")
