@@ -163,3 +163,22 @@ TEST(HapticConsoleNode, NonFiniteGuidanceIsDroppedAndNotRendered) {
   for (const auto& l : console->lines()) lines += l.find("dropping samples") != std::string::npos ? 1 : 0;
   EXPECT_EQ(lines, 1);
 }
+
+TEST(HapticConsoleNode, GuidanceOutsideTheSharedRangesIsDroppedNamingTheField) {
+  // The sample control used to send across a shaped tether: blend 2e-15 above 1
+  // (common/stickmap/guidance_range.hpp is the one definition of the ranges).
+  auto console = start_console({"--hand", "none"});
+  ASSERT_TRUE(console);
+  dds::Participant pp(dds::resolve_domain(std::nullopt));
+  ConsoleBus bus(pp);
+  auto pub = guidance_publisher(
+      R"({"phi_d_rad": 0.2, "kp_n_rad": 4.0, "kd_n_s_rad": 0.1, "active": true, "blend": 1.0000000000000022})");
+  EXPECT_TRUE(
+      console->wait_for("control/guidance: dropping samples: out-of-range blend", std::chrono::seconds(10)));
+  const double t = now_s();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto s = bus.inputs_since(t);
+  ASSERT_GT(s.size(), 40u);
+  for (const auto& x : s) ASSERT_EQ(x.msg.phi_y_rad, 0.0) << "the dropped guidance is not rendered";
+  EXPECT_TRUE(console->running());
+}
