@@ -1,5 +1,6 @@
 add_subdirectory(core/sim)
 add_subdirectory(core/render)
+add_subdirectory(core/mavlink)
 
 # The backends behind backend.hpp; `sim` needs both cores.
 cohelm_library(vehicle_io_backends

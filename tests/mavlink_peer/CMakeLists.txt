@@ -1,0 +1,20 @@
+# Checks against npm's node-mavlink, an independent MAVLink implementation. The fixture
+# installs the pinned package (package-lock.json) into the build tree once; after that the
+# tests run offline. node and npm come from Debian (deploy/debian-packages.txt).
+add_executable(mavlink_golden mavlink_golden.cpp)
+cohelm_warnings(mavlink_golden)
+target_link_libraries(mavlink_golden PRIVATE vehicle_io_mavlink_core nlohmann_json::nlohmann_json)
+set_target_properties(mavlink_golden PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+
+set(COHELM_NPM_DIR ${PROJECT_BINARY_DIR}/tests/mavlink_peer)
+add_test(NAME mavlink_peer_npm_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/npm_setup.sh ${COHELM_NPM_DIR})
+set_tests_properties(mavlink_peer_npm_setup PROPERTIES FIXTURES_SETUP mavlink_peer TIMEOUT 300)
+
+find_program(COHELM_NODE NAMES node nodejs)
+if(NOT COHELM_NODE)
+  set(COHELM_NODE node)  # the test then fails, saying node is missing
+endif()
+add_test(NAME mavlink_golden_node COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/golden.js
+  ${PROJECT_BINARY_DIR}/tests/mavlink_golden)
+set_tests_properties(mavlink_golden_node PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 120
+  ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules")

@@ -1,0 +1,1 @@
+cohelm_test(unit_vehicle_io_mavlink SOURCES codec_test.cpp LIBS vehicle_io_mavlink_core TIMEOUT 60)
