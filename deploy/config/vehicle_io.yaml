@@ -92,3 +92,41 @@ topics:
   sim_truth: "sim/truth"  # any text; DDS topic name
   mission_path: "mission/path"  # any text; DDS topic name
   trial_event: "trial/event"  # any text; DDS topic name
+mavlink:
+  link: "udpin"  # any text; udpin (bind host:port, answer the vehicle: BlueOS topside) or udpout (send to host:port)
+  host: "0.0.0.0"  # any text; udpin: IPv4 address to bind; udpout: the vehicle's or mavlink-router's IPv4 address
+  port: 14550  # [1, 65535] 1; udpin: port to bind (BlueOS: 14550); udpout: destination port
+  sysid: 255  # [1, 255] 1; our system id; ArduSub takes MANUAL_CONTROL only from SYSID_MYGCS (255)
+  compid: 190  # [0, 255] 1; our component id (190: MAV_COMP_ID_MISSIONPLANNER)
+  target_system: 1  # [1, 255] 1; the vehicle's system id
+  target_component: 1  # [0, 255] 1; the autopilot's component id (armed and mode come only from it)
+  heartbeat_hz: 1  # [0.2, 10] Hz; our GCS HEARTBEAT (ArduSub's GCS failsafe fires after 5 s without)
+  manual_control_hz: 50  # [25, 100] Hz; MANUAL_CONTROL rate, sent always (neutral in failsafe, never silence)
+  mode: 2  # [0, 255] 1; mode set on connection (ArduSub: 2 ALT_HOLD, 0 STABILIZE, 19 MANUAL)
+  set_mode: true  # true or false; set mavlink.mode when the vehicle is first heard (and after a link loss)
+  ack_timeout_s: 0.5  # [0.05, 5] s; a COMMAND_LONG without COMMAND_ACK is resent after this
+  max_retries: 4  # [0, 20] 1; resends of a COMMAND_LONG before it is given up
+  link_timeout_s: 3  # [0.5, 30] s; no vehicle HEARTBEAT for this long: link_ok false, vehicle shown disarmed
+  telemetry_timeout_s: 0.5  # [0.05, 10] s; ATTITUDE or SCALED_PRESSURE2 older than this: telemetry_stale
+  attitude_hz: 50  # [0, 200] Hz; ATTITUDE rate requested with SET_MESSAGE_INTERVAL (0: not requested)
+  pressure_hz: 25  # [0, 200] Hz; SCALED_PRESSURE2 (depth) rate requested (0: not requested)
+  sys_status_hz: 2  # [0, 50] Hz; SYS_STATUS (battery) rate requested (0: not requested)
+  surface_pressure_hpa: 1013.25  # [800, 1200] hPa; absolute pressure at the surface: depth = (p - this) * 100 / (rho g)
+  water_density_kg_m3: 997  # [990, 1050] kg/m^3; 997 fresh water, 1025 sea water
+  heading_offset_rad: 1.570796327  # [-7, 7] rad; map heading = this - ATTITUDE.yaw (1.5708: map y points north)
+  log_quiet_s: 2  # [0.1, 60] s; bad frames are logged once per burst; a burst ends after this quiet time
+  ardusub:
+    js_gain: 0.5  # [0.1, 1] 1; the vehicle's JS_GAIN_DEFAULT (pulse = 1500 + 0.4 * gain * stick)
+    acro_yaw_p: 4.5  # [0.5, 10] 1/s; the vehicle's ACRO_YAW_P (yaw rate cdeg/s per cdeg of stick angle)
+    yaw_dead_zone_us: 40  # [0, 200] us; the vehicle's RC4_DZ (yaw dead zone)
+  vehicle:
+    x_u_n_s_m: -4.03  # [-100, 0] N s/m; linear surge damping X_u of the vehicle (feed-forward; as sim.hydro)
+    x_uu_n_s2_m2: -18.18  # [-200, 0] N s^2/m^2; quadratic surge damping X_u|u|
+    y_v_n_s_m: -6.22  # [-100, 0] N s/m; linear sway damping Y_v
+    y_vv_n_s2_m2: -21.66  # [-200, 0] N s^2/m^2; quadratic sway damping Y_v|v|
+    max_surge_n: 113.14  # [1, 1000] N; surge force at full forward thrust (the sim's largest pure surge: 4 x 40 N x cos 45 deg)
+    max_sway_n: 84.85  # [1, 1000] N; sway force at full lateral thrust (the sim's largest pure sway: 4 x 30 N x cos 45 deg)
+  depth:
+    gain_per_m: 1000  # [0, 5000] 1/m; z stick offset from 500 per m of depth error (ALT_HOLD climb demand)
+    band_m: 0.02  # [0, 1] m; depth error below which z stays neutral (500)
+    max_climb_stick: 300  # [0, 500] 1; largest |z - 500| of the depth demand

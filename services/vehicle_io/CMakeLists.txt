@@ -1,11 +1,12 @@
 add_subdirectory(core/sim)
-add_subdirectory(core/render)
 add_subdirectory(core/mavlink)
+add_subdirectory(core/render)
 
-# The backends behind backend.hpp; `sim` needs both cores.
+# The backends behind backend.hpp: `sim` needs the sim and render cores, `mavlink` the
+# MAVLink core.
 cohelm_library(vehicle_io_backends
-  SOURCES sim_backend.cpp
-  PUBLIC_LIBS vehicle_io_sim_core vehicle_io_render_core cohelm_scenario cohelm_geometry)
+  SOURCES sim_backend.cpp mavlink_backend.cpp
+  PUBLIC_LIBS vehicle_io_sim_core vehicle_io_render_core vehicle_io_mavlink_core cohelm_scenario cohelm_geometry spdlog::spdlog)
 # The node as a library too: the trial runner loads vehicle_io.yaml through the same
 # describe() so a lockstep study simulates the vehicle the live service simulates.
 cohelm_library(vehicle_io_node SOURCES vehicle_io_node.cpp

@@ -44,6 +44,12 @@ struct Measurement {
   double v_eta_m_s{0.0};          ///< body velocity estimate, left, m/s
   bool armed{false};              ///< the thrusters may run
   double battery_v{0.0};          ///< V
+  // The link to the vehicle (a simulator's is always up).
+  bool link_ok{true};             ///< the vehicle was heard within the link timeout
+  double link_age_s{0.0};         ///< since the vehicle was last heard (heartbeat), s; large before the first
+  bool telemetry_stale{false};    ///< attitude or depth older than the telemetry timeout
+  std::uint32_t vehicle_mode{0};  ///< the autopilot's mode number (ArduSub custom_mode); 0 for sim
+  std::uint32_t link_errors{0};   ///< frames rejected (bad CRC, truncated, signed, ...) or from other systems
 };
 
 /// The true state, for backends that know it (a simulator). Path terms are those of the

@@ -11,12 +11,11 @@ int main(int argc, char** argv) {
       argc, argv, "vehicle_io", &vehicle_io::describe,
       [&](runtime::Context& ctx, const vehicle_io::Config& cfg) { return vehicle_io::run(ctx, cfg, o); },
       [&](CLI::App& app) {
-        app.add_option("--backend", o.backend,
-                       "the vehicle: sim (simulator, default) or mavlink (ArduSub, not built yet)")
+        app.add_option(
+               "--backend", o.backend,
+               "the vehicle: sim (simulator, default) or mavlink (ArduSub over MAVLink/UDP, mavlink.* keys)")
             ->check([](const std::string& v) -> std::string {
-              if (v == "sim") return {};
-              if (v == "mavlink")
-                return "mavlink: not built yet (the ArduSub backend comes with a later issue)";
+              if (v == "sim" || v == "mavlink") return {};
               return v + ": unknown backend (sim, mavlink)";
             });
         app.add_option("--rate-factor", o.rate_factor,

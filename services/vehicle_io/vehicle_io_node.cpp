@@ -17,6 +17,93 @@
 
 namespace cohelm::vehicle_io {
 
+namespace {
+
+void describe_mavlink(config::Binder& b, Config& c) {
+  MavlinkBackendParams& m = c.mavlink;
+  mavlink::GcsParams& g = m.gcs;
+  b.text("mavlink.link", m.link,
+         "udpin (bind host:port, answer the vehicle: BlueOS topside) or udpout (send to host:port)");
+  b.text("mavlink.host", m.host,
+         "udpin: IPv4 address to bind; udpout: the vehicle's or mavlink-router's IPv4 address");
+  b.integer("mavlink.port", m.port, 1, 65535, "1",
+            "udpin: port to bind (BlueOS: 14550); udpout: destination port");
+  b.integer("mavlink.sysid", c.mavlink_sysid, 1, 255, "1",
+            "our system id; ArduSub takes MANUAL_CONTROL only from SYSID_MYGCS (255)");
+  b.integer("mavlink.compid", c.mavlink_compid, 0, 255, "1",
+            "our component id (190: MAV_COMP_ID_MISSIONPLANNER)");
+  b.integer("mavlink.target_system", c.mavlink_target_system, 1, 255, "1", "the vehicle's system id");
+  b.integer("mavlink.target_component", c.mavlink_target_component, 0, 255, "1",
+            "the autopilot's component id (armed and mode come only from it)");
+  b.num("mavlink.heartbeat_hz", g.heartbeat_hz, 0.2, 10.0, "Hz",
+        "our GCS HEARTBEAT (ArduSub's GCS failsafe fires after 5 s without)");
+  b.num("mavlink.manual_control_hz", g.manual_hz, 25.0, 100.0, "Hz",
+        "MANUAL_CONTROL rate, sent always (neutral in failsafe, never silence)");
+  b.integer("mavlink.mode", c.mavlink_mode, 0, 255, "1",
+            "mode set on connection (ArduSub: 2 ALT_HOLD, 0 STABILIZE, 19 MANUAL)");
+  b.flag("mavlink.set_mode", g.set_mode,
+         "set mavlink.mode when the vehicle is first heard (and after a link loss)");
+  b.num("mavlink.ack_timeout_s", g.ack_timeout_s, 0.05, 5.0, "s",
+        "a COMMAND_LONG without COMMAND_ACK is resent after this");
+  b.integer("mavlink.max_retries", g.max_retries, 0, 20, "1",
+            "resends of a COMMAND_LONG before it is given up");
+  b.num("mavlink.link_timeout_s", g.link_timeout_s, 0.5, 30.0, "s",
+        "no vehicle HEARTBEAT for this long: link_ok false, vehicle shown disarmed");
+  b.num("mavlink.telemetry_timeout_s", m.telemetry_timeout_s, 0.05, 10.0, "s",
+        "ATTITUDE or SCALED_PRESSURE2 older than this: telemetry_stale");
+  b.num("mavlink.attitude_hz", g.attitude_hz, 0.0, 200.0, "Hz",
+        "ATTITUDE rate requested with SET_MESSAGE_INTERVAL (0: not requested)");
+  b.num("mavlink.pressure_hz", g.pressure_hz, 0.0, 200.0, "Hz",
+        "SCALED_PRESSURE2 (depth) rate requested (0: not requested)");
+  b.num("mavlink.sys_status_hz", g.sys_status_hz, 0.0, 50.0, "Hz",
+        "SYS_STATUS (battery) rate requested (0: not requested)");
+  b.num("mavlink.surface_pressure_hpa", m.surface_pressure_hpa, 800.0, 1200.0, "hPa",
+        "absolute pressure at the surface: depth = (p - this) * 100 / (rho g)");
+  b.num("mavlink.water_density_kg_m3", m.water_density_kg_m3, 990.0, 1050.0, "kg/m^3",
+        "997 fresh water, 1025 sea water");
+  b.num("mavlink.heading_offset_rad", m.heading_offset_rad, -7.0, 7.0, "rad",
+        "map heading = this - ATTITUDE.yaw (1.5708: map y points north)");
+  b.num("mavlink.log_quiet_s", m.log_quiet_s, 0.1, 60.0, "s",
+        "bad frames are logged once per burst; a burst ends after this quiet time");
+  b.num("mavlink.ardusub.js_gain", m.ardusub.js_gain, 0.1, 1.0, "1",
+        "the vehicle's JS_GAIN_DEFAULT (pulse = 1500 + 0.4 * gain * stick)");
+  b.num("mavlink.ardusub.acro_yaw_p", m.ardusub.acro_yaw_p, 0.5, 10.0, "1/s",
+        "the vehicle's ACRO_YAW_P (yaw rate cdeg/s per cdeg of stick angle)");
+  b.num("mavlink.ardusub.yaw_dead_zone_us", m.ardusub.yaw_dead_zone_us, 0.0, 200.0, "us",
+        "the vehicle's RC4_DZ (yaw dead zone)");
+  mavlink::FeedForwardParams& f = m.feed_forward;
+  b.num("mavlink.vehicle.x_u_n_s_m", f.x_u_n_s_m, -100.0, 0.0, "N s/m",
+        "linear surge damping X_u of the vehicle (feed-forward; as sim.hydro)");
+  b.num("mavlink.vehicle.x_uu_n_s2_m2", f.x_uu_n_s2_m2, -200.0, 0.0, "N s^2/m^2",
+        "quadratic surge damping X_u|u|");
+  b.num("mavlink.vehicle.y_v_n_s_m", f.y_v_n_s_m, -100.0, 0.0, "N s/m", "linear sway damping Y_v");
+  b.num("mavlink.vehicle.y_vv_n_s2_m2", f.y_vv_n_s2_m2, -200.0, 0.0, "N s^2/m^2",
+        "quadratic sway damping Y_v|v|");
+  b.num("mavlink.vehicle.max_surge_n", f.max_surge_n, 1.0, 1000.0, "N",
+        "surge force at full forward thrust (the sim's largest pure surge: 4 x 40 N x cos 45 deg)");
+  b.num("mavlink.vehicle.max_sway_n", f.max_sway_n, 1.0, 1000.0, "N",
+        "sway force at full lateral thrust (the sim's largest pure sway: 4 x 30 N x cos 45 deg)");
+  b.num("mavlink.depth.gain_per_m", f.depth_gain_per_m, 0.0, 5000.0, "1/m",
+        "z stick offset from 500 per m of depth error (ALT_HOLD climb demand)");
+  b.num("mavlink.depth.band_m", f.depth_band_m, 0.0, 1.0, "m",
+        "depth error below which z stays neutral (500)");
+  b.num("mavlink.depth.max_climb_stick", f.max_climb_stick, 0.0, 500.0, "1",
+        "largest |z - 500| of the depth demand");
+}
+
+}  // namespace
+
+MavlinkBackendParams mavlink_params(const Config& c) {
+  MavlinkBackendParams p = c.mavlink;
+  p.gcs.self.sysid = static_cast<std::uint8_t>(c.mavlink_sysid);
+  p.gcs.self.compid = static_cast<std::uint8_t>(c.mavlink_compid);
+  p.gcs.target_system = static_cast<std::uint8_t>(c.mavlink_target_system);
+  p.gcs.target_component = static_cast<std::uint8_t>(c.mavlink_target_component);
+  p.gcs.mode = static_cast<std::uint32_t>(c.mavlink_mode);
+  p.camera_mount_height_m = c.sim.mount_height_m;
+  return p;
+}
+
 void describe(config::Binder& b, Config& c) {
   sim::SimVehicleParams& v = c.sim.vehicle;
   b.text("sim.scenario", c.scenario,
@@ -144,6 +231,7 @@ void describe(config::Binder& b, Config& c) {
 
   dds::describe(b, c.qos);
   dds::topics::describe(b, c.topics);
+  describe_mavlink(b, c);
 }
 
 SimBackendParams sim_params(const Config& c) {
@@ -478,6 +566,11 @@ class Node {
     s.battery_v = m.battery_v;
     s.commands_applied = applied();
     s.commands_dropped = dropped();
+    s.link_ok = m.link_ok;
+    s.link_age_s = m.link_age_s;
+    s.telemetry_stale = m.telemetry_stale;
+    s.vehicle_mode = m.vehicle_mode;
+    s.link_errors = m.link_errors;
     state_w_.write(s);
   }
 
@@ -610,11 +703,7 @@ void check_consistent(const Config& c, double rate_factor) {
 }  // namespace
 
 int run(runtime::Context& ctx, const Config& cfg, const Options& opt) {
-  if (opt.backend == "mavlink") {
-    throw config::ConfigError(
-        "--backend mavlink: not built yet (the ArduSub backend comes with a later issue); use --backend sim");
-  }
-  if (opt.backend != "sim")
+  if (opt.backend != "sim" && opt.backend != "mavlink")
     throw config::ConfigError("--backend " + opt.backend + ": unknown (sim, mavlink)");
   const double rate_factor = opt.rate_factor.value_or(cfg.rate_factor);
   check_consistent(cfg, rate_factor);
@@ -626,10 +715,22 @@ int run(runtime::Context& ctx, const Config& cfg, const Options& opt) {
     throw config::ConfigError(std::string("sim.scenario: ") + e.what());
   }
   std::unique_ptr<Backend> be;
-  try {
-    be = std::make_unique<SimBackend>(sc, sim_params(cfg));
-  } catch (const std::invalid_argument& e) {
-    throw config::ConfigError(std::string("sim backend rejected its parameters: ") + e.what());
+  if (opt.backend == "mavlink") {
+    if (cfg.mavlink.link != "udpin" && cfg.mavlink.link != "udpout")
+      throw config::ConfigError("mavlink.link: " + cfg.mavlink.link + ": must be udpin or udpout");
+    if (cfg.mavlink_sysid == cfg.mavlink_target_system)
+      throw config::ConfigError("mavlink.sysid: must differ from mavlink.target_system");
+    try {
+      be = std::make_unique<MavlinkBackend>(mavlink_params(cfg), ctx.logger());
+    } catch (const std::runtime_error& e) {
+      throw config::ConfigError(e.what());
+    }
+  } else {
+    try {
+      be = std::make_unique<SimBackend>(sc, sim_params(cfg));
+    } catch (const std::invalid_argument& e) {
+      throw config::ConfigError(std::string("sim backend rejected its parameters: ") + e.what());
+    }
   }
   Node node(ctx, cfg, sc, *be, rate_factor);
   return node.run();

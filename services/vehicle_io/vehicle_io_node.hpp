@@ -18,6 +18,7 @@
 #include "common/dds/topics.hpp"
 #include "common/runtime/runtime.hpp"
 #include "services/vehicle_io/core/sim/command_gate.hpp"
+#include "services/vehicle_io/mavlink_backend.hpp"
 #include "services/vehicle_io/sim_backend.hpp"
 
 namespace cohelm::vehicle_io {
@@ -58,11 +59,19 @@ struct Config {
   Rates rates{};
   dds::QosConfig qos{};
   dds::topics::Names topics{};
+  MavlinkBackendParams mavlink{};  ///< --backend mavlink (the mavlink.* keys)
+  int mavlink_sysid{255};
+  int mavlink_compid{190};
+  int mavlink_target_system{1};
+  int mavlink_target_component{1};
+  int mavlink_mode{2};
 };
 
 /// Binds every key (README.md lists them).
 void describe(config::Binder& b, Config& c);
 
+/// The Config folded into the mavlink backend's parameters (ids, camera mount height).
+MavlinkBackendParams mavlink_params(const Config& c);
 /// The Config folded into the sim backend's parameters (camera model, thruster limits, seeds).
 SimBackendParams sim_params(const Config& c);
 

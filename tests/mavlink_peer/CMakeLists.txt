@@ -18,3 +18,12 @@ add_test(NAME mavlink_golden_node COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_
   ${PROJECT_BINARY_DIR}/tests/mavlink_golden)
 set_tests_properties(mavlink_golden_node PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 120
   ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules")
+
+# vehicle_io --backend mavlink against a node-mavlink fake ArduSub over UDP and DDS.
+# Domains 77-79 and UDP ports 24770-24799 are this folder's.
+if(TARGET vehicle_io)
+  add_test(NAME it_vehicle_io_mavlink_fake_ardusub
+    COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/fake_ardusub.js ${PROJECT_BINARY_DIR}/bin 24770)
+  set_tests_properties(it_vehicle_io_mavlink_fake_ardusub PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 180
+    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;COHELM_DOMAIN=77;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+endif()

@@ -198,7 +198,10 @@ TEST(VehicleIoStreams, RefusalsExitWithStatus2) {
     std::string needle;
   };
   const std::vector<Case> cases{
-      {{"--backend", "mavlink"}, "not built yet"},
+      {{"--backend", "ardupilot"}, "unknown backend"},
+      {{"--backend", "mavlink", "--set", "mavlink.link=tcp"}, "mavlink.link"},
+      {{"--backend", "mavlink", "--set", "mavlink.host=vehicle.local"}, "mavlink.host"},
+      {{"--backend", "mavlink", "--set", "mavlink.sysid=1"}, "mavlink.sysid"},
       {{"--set", "rates.truth_hz=500"}, "rates.truth_hz"},
       {{"--set", "sim.scenario=no_such_scenario"}, "sim.scenario"},
       {{"--set", "command.depth_min_m=0.1"}, "command.depth_min_m"},
