@@ -1,6 +1,7 @@
 add_subdirectory(core/sim)
 add_subdirectory(core/mavlink)
 add_subdirectory(core/render)
+add_subdirectory(core/ardusub_sim)
 
 # The backends behind backend.hpp: `sim` needs the sim and render cores, `mavlink` the
 # MAVLink core.
@@ -12,3 +13,5 @@ cohelm_library(vehicle_io_backends
 cohelm_library(vehicle_io_node SOURCES vehicle_io_node.cpp
   PUBLIC_LIBS vehicle_io_backends cohelm_runtime cohelm_dds cohelm_config)
 cohelm_executable(vehicle_io SOURCES main.cpp LIBS vehicle_io_node)
+# The ArduSub stand-in: the simulator behind MAVLink on UDP (tests and the mavlink demo).
+cohelm_executable(ardusub_sim SOURCES ardusub_sim_main.cpp LIBS vehicle_io_ardusub_sim_core CLI11::CLI11)

@@ -27,3 +27,15 @@ if(TARGET vehicle_io)
   set_tests_properties(it_vehicle_io_mavlink_fake_ardusub PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 180
     ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;COHELM_DOMAIN=77;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 endif()
+
+# The ArduSub stand-in against a node-mavlink GCS client, and vehicle_io flying it.
+if(TARGET ardusub_sim AND TARGET vehicle_io)
+  add_test(NAME it_ardusub_sim_node_client
+    COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/standin_client.js ${PROJECT_BINARY_DIR}/bin 24775)
+  set_tests_properties(it_ardusub_sim_node_client PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 120
+    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules")
+  add_test(NAME it_vehicle_io_mavlink_standin
+    COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/standin_vehicle_io.js ${PROJECT_BINARY_DIR}/bin 24780)
+  set_tests_properties(it_vehicle_io_mavlink_standin PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 180
+    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;COHELM_DOMAIN=78;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+endif()

@@ -15,12 +15,11 @@
 //  F. the fake falls silent: link_ok false, telemetry_stale true within the link timeout.
 // usage: node fake_ardusub.js BIN_DIR UDP_PORT      (exit 0 when every check holds)
 'use strict';
-const { Proc, echo, MavPeer, rateOf, sleep, mono } = require('./harness');
+const { Proc, echo, MavPeer, rateOf, sleep, mono, checker } = require('./harness');
 
 const [bin, portArg] = process.argv.slice(2);
 const port = Number(portArg);
-const failures = [];
-const check = (ok, what) => { console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`); if (!ok) failures.push(what); };
+const { check, finish } = checker();
 
 const HEARTBEAT = 0, SYS_STATUS = 1, ATTITUDE = 30, MANUAL_CONTROL = 69, COMMAND_LONG = 76, COMMAND_ACK = 77, SCALED_PRESSURE2 = 137;
 
@@ -194,11 +193,7 @@ async function main() {
     fake.close();
     check(r.code === 0, `vehicle_io stopped with exit ${r.code} on SIGTERM`);
   }
-  if (failures.length) {
-    console.error(`FAILED ${failures.length}:\n  ${failures.join('\n  ')}`);
-    process.exit(1);
-  }
-  console.log('all checks passed');
+  finish();
 }
 
 main().catch((e) => { console.error(e); process.exit(1); });

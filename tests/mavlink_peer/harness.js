@@ -106,4 +106,21 @@ function rateOf(packets) {
   return { hz: (packets.length - 1) / (packets[packets.length - 1].t - packets[0].t), p50_ms: q(0.5), p99_ms: q(0.99), max_ms: sorted[sorted.length - 1], sd_ms: sd, n: packets.length };
 }
 
-module.exports = { Proc, echo, MavPeer, rateOf, sleep, mono };
+// check(ok, what) prints and collects; finish() exits 1 naming every failed check.
+function checker() {
+  const failures = [];
+  const check = (ok, what) => {
+    console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+    if (!ok) failures.push(what);
+  };
+  const finish = () => {
+    if (failures.length) {
+      console.error(`FAILED ${failures.length}:\n  ${failures.join('\n  ')}`);
+      process.exit(1);
+    }
+    console.log('all checks passed');
+  };
+  return { check, finish };
+}
+
+module.exports = { Proc, echo, MavPeer, rateOf, sleep, mono, checker };

@@ -336,3 +336,22 @@ TEST(GcsSession, TelemetryIsKeptWithReceiveTimes) {
   EXPECT_DOUBLE_EQ(r.s.vehicle().attitude_s, 0.5);
   EXPECT_DOUBLE_EQ(r.s.vehicle().pressure_s, 0.6);
 }
+
+TEST(GcsSession, ReconnectionDoesNotReArmAVehicleThatDisarmedMeanwhile) {
+  mav::GcsParams p;
+  p.attitude_hz = p.pressure_hz = p.sys_status_hz = 0;
+  p.set_mode = false;
+  Link r(p);
+  r.s.set_arm_wanted(true);
+  r.recv(vehicle_heartbeat(2, false), 0.0);
+  r.tick(0.01);
+  ASSERT_EQ(r.commands().size(), 1u);  // the first connection arms
+  r.ack(mav::kCmdComponentArmDisarm, 0.02);
+  r.recv(vehicle_heartbeat(2, true), 0.5);
+  r.tick(4.0);  // link lost; meanwhile the vehicle's GCS failsafe disarms it
+  EXPECT_FALSE(r.s.link_up());
+  r.out.clear();
+  r.recv(vehicle_heartbeat(2, false), 6.0);
+  for (int i = 0; i < 100; ++i) r.tick(6.0 + i * 0.01);
+  EXPECT_TRUE(r.commands().empty());
+}

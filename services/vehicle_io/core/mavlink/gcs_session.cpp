@@ -57,7 +57,10 @@ void GcsSession::on_connect() {
   if (p_.set_mode && v_.mode != p_.mode)
     enqueue(kCmdDoSetMode,
             {static_cast<float>(kMavModeFlagCustomModeEnabled), static_cast<float>(p_.mode), 0, 0, 0, 0, 0});
-  if (arm_wanted_ && !v_.armed) enqueue(kCmdComponentArmDisarm, {1.0f, 0, 0, 0, 0, 0, 0});
+  // Arm on the first connection only: a vehicle that disarmed while the link was down (its
+  // GCS or pilot failsafe) stays disarmed until the operator asks again.
+  if (arm_wanted_ && !v_.armed && !ever_connected_) enqueue(kCmdComponentArmDisarm, {1.0f, 0, 0, 0, 0, 0, 0});
+  ever_connected_ = true;
 }
 
 void GcsSession::on_frame(const Frame& f, double now_s, std::vector<SessionEvent>& events) {

@@ -8,7 +8,8 @@
 //   failsafe): ArduSub then holds depth instead of disarming on its pilot-input failsafe.
 // - When the vehicle's heartbeat first arrives (and again after the link was lost):
 //   SET_MESSAGE_INTERVAL for ATTITUDE, SCALED_PRESSURE2 and SYS_STATUS, the mode (ALT_HOLD by
-//   default) when the vehicle is in another one, and ARM when arming is wanted. An arming
+//   default) when the vehicle is in another one, and (first connection only) ARM when
+//   arming is wanted. An arming
 //   wish that changes later sends ARM / DISARM once. A vehicle disarmed by its own side
 //   (its failsafe, its pilot) stays disarmed until the wish changes: we never re-arm behind
 //   the operator's back.
@@ -116,6 +117,7 @@ class GcsSession {
   GcsParams p_;
   VehicleView v_;
   bool link_up_{false};
+  bool ever_connected_{false};
   bool arm_wanted_{false};
   ManualControl sticks_{};
   double next_heartbeat_s_{-1.0};
