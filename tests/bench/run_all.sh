@@ -22,3 +22,5 @@ if [ -x "$ROOT/tests/bench/haptic/run.sh" ]; then
   section "haptic: 1 kHz loop period jitter while the system runs"
   "$ROOT/tests/bench/haptic/run.sh" "$BUILD/bin"
 fi
+section "mavlink: vehicle_io --backend mavlink (MANUAL_CONTROL rate and jitter, command latency, CPU)"
+BIN="$BUILD/bin" "$ROOT/tests/bench/mavlink/run.sh" 20 2>&1 | grep -E '^(MANUAL_CONTROL|command|vehicle_io CPU)' || true

@@ -1,0 +1,1 @@
+cohelm_executable(bench_mavlink SOURCES bench_mavlink.cpp LIBS cohelm_dds vehicle_io_mavlink_core)
