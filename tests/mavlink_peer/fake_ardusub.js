@@ -23,15 +23,18 @@ const { check, finish } = checker();
 
 const HEARTBEAT = 0, SYS_STATUS = 1, ATTITUDE = 30, MANUAL_CONTROL = 69, COMMAND_LONG = 76, COMMAND_ACK = 77, SCALED_PRESSURE2 = 137;
 
-// The feed-forward of services/vehicle_io/README.md, written out again here.
-function expectedSticks(u, v, w) {
-  const gain = 0.5, yawP = 4.5, dz = 40, xmax = 113.14, ymax = 84.85;
-  const stick = (f) => Math.round(Math.max(-1, Math.min(1, f / gain)) * 1000);
-  const x = stick((4.03 * u + 18.18 * u * Math.abs(u)) / xmax);
-  const y = stick(-(6.22 * v + 21.66 * v * Math.abs(v)) / ymax);
-  const rateCwDeg = (-w * 180) / Math.PI;
-  const d = Math.abs(rateCwDeg * 100) / ((4500 / (400 - dz)) * yawP);  // us beyond the dead zone
-  const r = Math.sign(rateCwDeg) * Math.ceil((dz + d) / (0.4 * gain) - 1e-9);
+// The feed-forward of services/vehicle_io/README.md, written out again here, as the
+// pulses ArduSub must derive from our sticks: pulse = trunc(1500 + 0.4 g v).
+const GAIN = 0.5;
+const pulseOf = (v) => Math.trunc(1500 + 0.4 * GAIN * v);
+function expectedPulses(u, v, w) {
+  const yawP = 4.5, dz = 40, xmax = 113.14, ymax = 84.85;
+  const thrustPulse = (f) => Math.round(1500 + 400 * Math.max(-GAIN, Math.min(GAIN, f)));
+  const x = thrustPulse((4.03 * u + 18.18 * u * Math.abs(u)) / xmax);
+  const y = thrustPulse(-(6.22 * v + 21.66 * v * Math.abs(v)) / ymax);
+  const rateCwCdeg = (-w * 18000) / Math.PI;
+  const d = Math.abs(rateCwCdeg) / ((4500 / (400 - dz)) * yawP);  // us beyond the dead zone
+  const r = 1500 + Math.sign(rateCwCdeg) * Math.round(dz + d);
   return { x, y, r };
 }
 
@@ -101,9 +104,10 @@ async function main() {
     const tB = mono();
     await sleep(2000);
     const mc = fake.of(MANUAL_CONTROL, tB).filter((p) => p.header.sysid === 255);
-    const want = expectedSticks(cmd.v_xi_m_s, cmd.v_eta_m_s, cmd.omega_rad_s);
+    const want = expectedPulses(cmd.v_xi_m_s, cmd.v_eta_m_s, cmd.omega_rad_s);
     const lastMc = mc[mc.length - 1].fields;
-    check(Math.abs(lastMc.x - want.x) <= 1 && Math.abs(lastMc.y - want.y) <= 1 && Math.abs(lastMc.r - want.r) <= 1 && lastMc.z === 500, `MANUAL_CONTROL x ${lastMc.x} y ${lastMc.y} r ${lastMc.r} z ${lastMc.z} (want ${JSON.stringify(want)}, z 500)`);
+    const got = { x: pulseOf(lastMc.x), y: pulseOf(lastMc.y), r: pulseOf(lastMc.r) };
+    check(got.x === want.x && got.y === want.y && got.r === want.r && lastMc.z === 500, `MANUAL_CONTROL x ${lastMc.x} y ${lastMc.y} r ${lastMc.r} z ${lastMc.z} -> pulses ${JSON.stringify(got)} (want ${JSON.stringify(want)}, z 500)`);
     check(mc.every((p) => p.fields.target === 1), 'MANUAL_CONTROL target 1');
     const mcRate = rateOf(mc);
     check(mcRate.hz >= 45, `MANUAL_CONTROL ${mcRate.hz.toFixed(1)} Hz, period p50 ${mcRate.p50_ms.toFixed(1)} ms p99 ${mcRate.p99_ms.toFixed(1)} ms max ${mcRate.max_ms.toFixed(1)} ms sd ${mcRate.sd_ms.toFixed(2)} ms`);

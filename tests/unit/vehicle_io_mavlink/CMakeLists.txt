@@ -1,2 +1,2 @@
-cohelm_test(unit_vehicle_io_mavlink SOURCES codec_test.cpp session_test.cpp
-  LIBS vehicle_io_mavlink_core vehicle_io_sim_core TIMEOUT 60)
+cohelm_test(unit_vehicle_io_mavlink SOURCES codec_test.cpp session_test.cpp stand_in_test.cpp
+  LIBS vehicle_io_mavlink_core vehicle_io_ardusub_sim_core vehicle_io_sim_core TIMEOUT 60)

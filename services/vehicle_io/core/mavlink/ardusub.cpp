@@ -31,11 +31,24 @@ double yaw_rate_cw_from_stick(std::int16_t r, const ArduSubInputParams& p) {
 
 double max_yaw_rate(const ArduSubInputParams& p) { return yaw_rate_cw_from_stick(1000, p); }
 
+namespace {
+// The stick whose pulse (after ArduSub's truncation) is `pulse`: the nearest stick to the
+// exact value, nudged by a step or two where the truncation lands one pulse off.
+std::int16_t stick_for_pulse(int pulse, double js_gain) {
+  const double step = 0.4 * js_gain;
+  const double v0 = std::clamp(std::round((pulse - kCentre) / step), -1000.0, 1000.0);
+  for (const int dv : {0, 1, -1, 2, -2, 3, -3}) {
+    const double v = std::clamp(v0 + dv, -1000.0, 1000.0);
+    if (pwm_from_stick(static_cast<std::int16_t>(v), js_gain) == pulse) return static_cast<std::int16_t>(v);
+  }
+  return static_cast<std::int16_t>(v0);
+}
+}  // namespace
+
 std::int16_t stick_for_thrust_fraction(double f, const ArduSubInputParams& p) {
   if (!std::isfinite(f)) return 0;
-  const double v = std::clamp(f / p.js_gain, -1.0, 1.0) * 1000.0;
-  // Round away from the centre so that truncation in ArduSub lands on the intended pulse.
-  return static_cast<std::int16_t>(std::clamp(std::round(v), -1000.0, 1000.0));
+  const double fc = std::clamp(f, -p.js_gain, p.js_gain);
+  return stick_for_pulse(static_cast<int>(std::lround(kCentre + fc * kHalfRange)), p.js_gain);
 }
 
 std::int16_t stick_for_yaw_rate_cw(double rate_cw_rad_s, const ArduSubInputParams& p) {
@@ -45,9 +58,8 @@ std::int16_t stick_for_yaw_rate_cw(double rate_cw_rad_s, const ArduSubInputParam
   const double per_us = kStickAngleMax / (kHalfRange - p.yaw_dead_zone_us) * p.acro_yaw_p * kCdegToRad;
   const double d = std::abs(rate) / per_us;  // us beyond the dead zone
   if (d < 0.5) return 0;
-  // pulse offset = dz + d; stick = offset / (0.4 gain), rounded up so truncation keeps it.
-  const double v = std::ceil((p.yaw_dead_zone_us + d) / (0.4 * p.js_gain) - 1e-9);
-  return static_cast<std::int16_t>(std::copysign(std::min(v, 1000.0), rate));
+  const double offset = std::min(std::round(p.yaw_dead_zone_us + d), 0.4 * p.js_gain * 1000.0);
+  return stick_for_pulse(static_cast<int>(kCentre + std::copysign(offset, rate)), p.js_gain);
 }
 
 }  // namespace cohelm::vehicle_io::mavlink

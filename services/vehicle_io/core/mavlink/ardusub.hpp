@@ -32,10 +32,11 @@ double yaw_rate_cw_from_stick(std::int16_t r, const ArduSubInputParams& p);
 /// Largest yaw rate the sticks can ask for, rad/s.
 double max_yaw_rate(const ArduSubInputParams& p);
 
-/// The stick (-1000..1000) that asks for thrust fraction f (clamped to +-gain).
+/// The stick (-1000..1000) whose pulse, after ArduSub's truncation, is the pulse nearest to
+/// thrust fraction f (clamped to +-gain).
 std::int16_t stick_for_thrust_fraction(double f, const ArduSubInputParams& p);
-/// The stick r that asks for clockwise yaw rate rate_cw_rad_s (clamped to max_yaw_rate);
-/// 0 for a rate smaller than half the smallest step the dead zone and pulse rounding allow.
+/// The stick r whose pulse gives the yaw rate nearest to rate_cw_rad_s (clamped to
+/// max_yaw_rate); 0 for a rate below half a pulse beyond the dead zone.
 std::int16_t stick_for_yaw_rate_cw(double rate_cw_rad_s, const ArduSubInputParams& p);
 
 }  // namespace cohelm::vehicle_io::mavlink
