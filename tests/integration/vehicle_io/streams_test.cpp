@@ -2,7 +2,10 @@
 // camera frames at 30 Hz that decode to the configured size and show the tape where the
 // camera model puts it, sim/truth at 100 Hz while the camera runs; and the start-up
 // refusals (mavlink backend, contradictory keys, unknown scenario) with exit status 2.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -216,4 +219,22 @@ TEST(VehicleIoStreams, RefusalsExitWithStatus2) {
     EXPECT_NE(out.find(c.needle), std::string::npos) << out;
     EXPECT_EQ(out.find("] ready"), std::string::npos) << "refused before getting ready";
   }
+}
+
+TEST(VehicleIoStreams, MavlinkPortInUseExitsWithStatus2NamingTheAddress) {
+  // Another process (a second vehicle_io, QGroundControl) already holds the port.
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(24799);
+  inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0) << std::strerror(errno);
+  auto [rc, out] = cohelm::testing::run("vehicle_io",
+                                        {bin("vehicle_io"), "--backend", "mavlink", "--set",
+                                         "mavlink.host=127.0.0.1", "--set", "mavlink.port=24799"},
+                                        std::chrono::seconds(20));
+  ::close(fd);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("cannot bind 127.0.0.1:24799"), std::string::npos) << out;
 }
