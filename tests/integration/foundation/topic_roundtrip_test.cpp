@@ -129,10 +129,13 @@ TEST(TopicTool, TypedSampleEchoesAsLiteralJson) {
   c.omega_rad_s = 0.375;
   c.depth_m = 1.5;
   c.mode = cohelm_control_MODE_CC;
+  c.frame_stamp_ns = 555;
+  c.frame_seq = 6;
   const auto cmd = echo_of(std::string(dds::topics::kControlCommand), c, dds::Profile::Command);
   EXPECT_EQ(cmd, nlohmann::ordered_json::parse(
                      R"({"stamp_ns": 1234567890123, "seq": 42, "v_xi_m_s": 0.25, "v_eta_m_s": -0.125,
-                         "omega_rad_s": 0.375, "depth_m": 1.5, "mode": "MODE_CC"})"))
+                         "omega_rad_s": 0.375, "depth_m": 1.5, "mode": "MODE_CC", "frame_stamp_ns": 555,
+                         "frame_seq": 6})"))
       << cmd.dump();
 
   cohelm_input_OperatorInput op{};

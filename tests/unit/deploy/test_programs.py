@@ -37,7 +37,7 @@ class PackageList(unittest.TestCase):
         expect = {
             "import": "tests/integration/haptic_console/display_test.cpp",  # C++ which()
             "Xvfb": "tests/integration/haptic_console/display_test.cpp",
-            "ddsperf": "tests/bench/dds_roundtrip/run.sh",  # shell, after &
+            "ddsperf": "tests/bench/",  # shell, after &
             "nproc": "cohelm",  # the entry script, inside $( )
             "git": "services/recorder/CMakeLists.txt",  # execute_process
             "clang-format": "tests/unit/CMakeLists.txt",  # find_program
