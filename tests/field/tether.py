@@ -8,7 +8,8 @@ For each rate it runs one CC trial of the scenario (vehicle_io and a probe in th
 namespace; vision, control, haptic_console with the simulated operator, the trial runner and
 a probe in the surface namespace) and prints: command latency at the robot (arrival minus
 stamp, one clock: both namespaces share this machine's CLOCK_REALTIME), command deadline
-misses, camera frames per second arriving at the surface, vision's valid path observations
+misses, camera frames per second reaching vision (from vision's camera/feedback: a probe of its
+own on camera/image would put a second copy of the stream on the link), vision's valid path observations
 per second, the trial's RMSE e2 and assist fraction; with --cut, the link is cut for 3 s in
 mid-trial and it prints cut -> failsafe in vehicle/state (seen on the robot) and link back ->
 first command at the robot and failsafe cleared.
@@ -163,7 +164,7 @@ def run_trial(rate_mbit: float | None, cut: bool, out_dir: str, domain: int = 67
             "vision": ("surface", [f"{BIN}/vision"]),
             "control": ("surface", [f"{BIN}/control"]),
             "haptic_console": ("surface", [f"{BIN}/haptic_console", "--device", "sim"]),
-            "probe_surface": ("surface", [f"{BIN}/tether_probe", "--topics", "camera,path", "--out", probe_s]),
+            "probe_surface": ("surface", [f"{BIN}/tether_probe", "--topics", "feedback,path", "--out", probe_s]),
         }
         procs = {n: t.start(side, n, argv, domain, out_dir) for n, (side, argv) in svc.items()}
         for n, p in procs.items():
@@ -199,8 +200,15 @@ def run_trial(rate_mbit: float | None, cut: bool, out_dir: str, domain: int = 67
     dur_s = (t_end - t_start) * 1e-9
     lat = robot["command"]["latency_ms"]
     arr = robot["command"]["arrival_ns"]
-    in_trial = [x for x, a in zip(lat, arr) if t_start <= a <= t_end]
-    cam = [a for a in surface["camera"]["arrival_ns"] if t_start <= a <= t_end]
+    # Commands stamped while the link was cut arrive as a backlog when it returns (queued on
+    # the surface side); they are counted apart, not as the link's latency.
+    def in_cut(a_ns: int, l_ms: float) -> bool:
+        stamp = a_ns - l_ms * 1e6
+        return t_cut is not None and t_cut <= stamp <= t_back
+    in_trial = [x for x, a in zip(lat, arr) if t_start <= a <= t_end and not in_cut(a, x)]
+    backlog = [x for x, a in zip(lat, arr) if in_cut(a, x) and a >= (t_back or 0)]
+    # frames that reached vision, from its own camera/feedback reports (local to the surface)
+    reports = [r for r in surface["feedback"] if t_start <= r[0] <= t_end]
     valid = [a for a, v in zip(surface["path"]["arrival_ns"], surface["path"]["valid"]) if v and t_start <= a <= t_end]
     fig = res.figures
     fig["duration_s"] = dur_s
@@ -209,10 +217,13 @@ def run_trial(rate_mbit: float | None, cut: bool, out_dir: str, domain: int = 67
     fig["command_p99_ms"] = pct(in_trial, 99)
     fig["command_max_ms"] = max(in_trial) if in_trial else float("nan")
     fig["command_deadline_missed"] = robot["command"]["deadline_missed"]
-    fig["camera_hz"] = len(cam) / dur_s
-    fig["camera_kbit_s"] = 8e-3 * sum(b for a, b in zip(surface["camera"]["arrival_ns"], surface["camera"]["bytes"])
-                                      if t_start <= a <= t_end) / dur_s
-    fig["valid_path_hz"] = len(valid) / dur_s
+    fig["camera_hz"] = sum(r[1] for r in reports) / dur_s  # over the whole trial, cut included
+    fig["camera_kbit_s"] = 8e-3 * sum(r[2] for r in reports) / dur_s
+    # Vision's rate is judged while the link is up: the cut and the second after it are the
+    # cut test's (frames cannot cross a dead link).
+    gone_ns = (t_back - t_cut + 1e9) if t_cut is not None else 0
+    up = [a for a in valid if t_cut is None or not (t_cut <= a <= t_back + 1e9)]
+    fig["valid_path_hz"] = len(up) / (dur_s - gone_ns * 1e-9)
     if cut:
         fs = robot["state"]["failsafe"]
         on = [e[0] for e in fs if e[1] and e[0] >= t_cut]
@@ -221,8 +232,8 @@ def run_trial(rate_mbit: float | None, cut: bool, out_dir: str, domain: int = 67
         fig["cut_to_failsafe_ms"] = (on[0] - t_cut) * 1e-6 if on else float("nan")
         fig["back_to_command_ms"] = (first_cmd[0] - t_back) * 1e-6 if first_cmd else float("nan")
         fig["back_to_failsafe_clear_ms"] = (off[0] - t_back) * 1e-6 if off else float("nan")
-        # seconds of the cut excluded from the command figures above? No: they include the
-        # burst of stale-free commands after the link returns; the p99 says what the robot saw.
+        fig["cut_backlog_commands"] = len(backlog)
+        fig["cut_backlog_max_age_ms"] = max(backlog) if backlog else 0.0
     return res
 
 
@@ -253,7 +264,8 @@ def main() -> int:
               f"{row['camera_hz']:.1f} Hz ({row['camera_kbit_s']:.0f} kbit/s); valid path {row['valid_path_hz']:.1f} Hz; "
               f"RMSE e2 {row['rmse_e2_m']:.4f} m; assist {100 * row['assist_active_fraction']:.0f} %"
               + (f"; cut -> failsafe {row['cut_to_failsafe_ms']:.0f} ms, back -> command "
-                 f"{row['back_to_command_ms']:.0f} ms, failsafe cleared {row['back_to_failsafe_clear_ms']:.0f} ms"
+                 f"{row['back_to_command_ms']:.0f} ms, failsafe cleared {row['back_to_failsafe_clear_ms']:.0f} ms, "
+                 f"backlog {row['cut_backlog_commands']} commands up to {row['cut_backlog_max_age_ms']:.0f} ms old"
                  if a.cut else ""), flush=True)
     if a.json:
         with open(a.json, "w") as f:

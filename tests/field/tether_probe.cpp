@@ -7,7 +7,11 @@
 //            misses seen by a reader with the command profile's deadline;
 //   state:   failsafe transitions [arrival_ns, failsafe, reason] of vehicle/state;
 //   camera:  arrival_ns and bytes of every camera/image, seq gaps;
-//   path:    arrival_ns of every vision/path and whether it was valid.
+//   path:    arrival_ns of every vision/path and whether it was valid;
+//   feedback: vision's camera/feedback reports [arrival_ns, frames_received, bytes_received]
+//            (what reached vision: the probe must not subscribe to camera/image across the
+//            tether itself, since with unicast discovery every remote reader is one more copy
+//            of the stream on the link).
 // Not a service: no config file, stops by itself.
 #include <dds/dds.h>
 
@@ -50,7 +54,7 @@ int main(int argc, char** argv) {
   std::string out_path;
   app.add_option("--domain", domain, "DDS domain (default $COHELM_DOMAIN)");
   app.add_option("--duration", duration_s, "stop after this long, s")->check(CLI::Range(0.1, 3600.0));
-  app.add_option("--topics", topics, "command, state, camera, path")->delimiter(',')->required();
+  app.add_option("--topics", topics, "command, state, camera, path, feedback")->delimiter(',')->required();
   app.add_option("--out", out_path, "JSON file (default stdout)");
   CLI11_PARSE(app, argc, argv);
 
@@ -69,6 +73,7 @@ int main(int argc, char** argv) {
     std::optional<dds::Reader<cohelm_vehicle_VehicleState>> state;
     std::optional<dds::Reader<cohelm_camera_CameraImage>> camera;
     std::optional<dds::Reader<cohelm_perception_PathObservation>> path;
+    std::optional<dds::Reader<cohelm_camera_CameraFeedback>> feedback;
     if (want("command"))
       cmd.emplace(pp, std::string(dds::topics::kControlCommand), dds::Profile::Command, qos);
     if (want("state")) state.emplace(pp, std::string(dds::topics::kVehicleState), dds::Profile::Sensor, qos);
@@ -76,6 +81,8 @@ int main(int argc, char** argv) {
       camera.emplace(pp, std::string(dds::topics::kCameraImage), dds::Profile::Sensor, qos, true, 4);
     if (want("path"))
       path.emplace(pp, std::string(dds::topics::kVisionPath), dds::Profile::Command, qos, true, 8);
+    if (want("feedback"))
+      feedback.emplace(pp, std::string(dds::topics::kCameraFeedback), dds::Profile::Sensor, qos, true, 8);
 
     nlohmann::json j;
     j["topics"] = topics;
@@ -90,6 +97,7 @@ int main(int argc, char** argv) {
     std::optional<uint32_t> cam_last_seq;
     std::vector<int64_t> path_arrival;
     std::vector<int> path_valid;
+    nlohmann::json reports = nlohmann::json::array();
 
     std::cout << "tether_probe ready" << std::endl;
     const auto t_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);
@@ -123,6 +131,11 @@ int main(int argc, char** argv) {
           cam_last_seq = im.seq;
         });
       }
+      if (feedback) {
+        feedback->take_each([&](const cohelm_camera_CameraFeedback& f, const dds_sample_info_t&) {
+          reports.push_back({dds::now_ns(), f.frames_received, f.bytes_received});
+        });
+      }
       if (path) {
         path->take_each([&](const cohelm_perception_PathObservation& o, const dds_sample_info_t&) {
           path_arrival.push_back(dds::now_ns());
@@ -130,6 +143,7 @@ int main(int argc, char** argv) {
         });
       }
     }
+    if (feedback) j["feedback"] = reports;
     if (cmd)
       j["command"] = {
           {"latency_ms", lat_ms}, {"arrival_ns", cmd_arrival}, {"deadline_missed", deadline_missed}};

@@ -143,6 +143,21 @@ TEST(VideoBudget, NothingArrivingBacksOffToTheFloorQuickly) {
   EXPECT_DOUBLE_EQ(r.budget.budget_kbit_s(), p.min_kbit_s);
 }
 
+TEST(VideoBudget, ACutLinkIsNoCongestion) {
+  Sender r;
+  const Link link{3000.0};
+  r.drive(link, 30.0);
+  const double before = r.budget.budget_kbit_s();
+  // 3 s cut: frames are sent, no report arrives; then the first report after it covers every
+  // frame sent into the dead link.
+  for (int i = 0; i < 45; ++i) r.budget.on_sent(r.t_s + i / 15.0, ++r.seq, 14000, r.budget.level());
+  r.t_s += 3.0;
+  r.budget.on_feedback(r.t_s, {r.seq - 2, r.seq, 3, 3 * 14000, 0.5});
+  EXPECT_DOUBLE_EQ(r.budget.budget_kbit_s(), before) << "no back-off for the frames lost in the cut";
+  r.drive(link, 5.0);
+  EXPECT_GE(r.budget.current().fps, 10.0);
+}
+
 TEST(VideoBudget, WithoutReportsTheBudgetHolds) {
   Sender r;
   r.drive({100.0}, 10.0, /*report=*/false);

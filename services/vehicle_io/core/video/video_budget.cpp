@@ -139,7 +139,14 @@ bool VideoBudget::on_feedback(double t_s, const Feedback& fb) {
   // Frames this sender published that the report covers: those up to last_seq not covered
   // by the previous report; with nothing received, those published during the window.
   uint32_t published = 0;
-  const bool first = last_feedback_s_ < 0.0;
+  // The first report, and the first after a silence longer than feedback_timeout_s (the link
+  // was cut, the receiver restarted): what it covers says nothing about the link's capacity
+  // (frames sent into a cut link, or before discovery), so it only sets a new baseline.
+  const bool first = last_feedback_s_ < 0.0 || t_s - last_feedback_s_ > p_.feedback_timeout_s;
+  if (first) {
+    have_last_seq_ = false;
+    acc_published_ = acc_received_ = 0;
+  }
   if (fb.frames_received > 0) {
     for (const auto& s : sent_)
       if (s.seq <= fb.last_seq && (have_last_seq_ ? s.seq > last_seq_ : s.seq >= fb.first_seq)) ++published;
@@ -155,8 +162,6 @@ bool VideoBudget::on_feedback(double t_s, const Feedback& fb) {
   }
   const double dt = first ? 0.0 : std::min(t_s - last_feedback_s_, p_.feedback_timeout_s);
   last_feedback_s_ = t_s;
-  // The first report may cover frames sent before the receiver had matched this writer
-  // (discovery across the tether): no verdict on it, only a baseline.
   if (first || fb.window_s <= 0.0) return pick(t_s);
   const uint32_t received = std::min(fb.frames_received, published);
   acc_published_ += published;

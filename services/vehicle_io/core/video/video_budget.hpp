@@ -6,15 +6,16 @@
 // tether, where flooding the link at once can starve discovery across it). Receiver reports are matched to
 // the frames this sender published (by seq); the delivered fraction d is judged over at least
 // 20 frames (one lost frame in a short window is not a full link), or at once when more than
-// half of at least 4 were lost; the first report only sets a baseline (its frames may predate
-// discovery). d < loss_threshold_frac: the link could not carry the stream's rate R (the
-// current level's estimate), so B = min(B, R) * decrease_factor (squared when under half the
-// frames arrive), at most once a second (the
-// frames already queued still report loss), and for probe_interval_s growth stops at 95 % of
-// R (the stream probes for more now and then, not on every cycle of growth). d at or above
-// recover_threshold_frac: B grows by increase_kbit_s_per_s. No report (receiver gone, link
-// cut): B holds. B stays in [min_kbit_s, max_kbit_s]. Goodput is not used: one lost IP
-// fragment loses a whole frame, so under loss far less arrives than the link carries.
+// half of at least 4 were lost; the first report, and the first after a silence longer than
+// feedback_timeout_s (a cut link, a restarted receiver), only set a baseline: the frames they
+// cover predate discovery or went into a dead link, which says nothing of its capacity. d <
+// loss_threshold_frac: the link could not carry the stream's rate R (the current level's estimate), so B =
+// min(B, R) * decrease_factor (squared when under half the frames arrive), at most once a second (the frames
+// already queued still report loss), and for probe_interval_s growth stops at 95 % of R (the stream probes
+// for more now and then, not on every cycle of growth). d at or above recover_threshold_frac: B grows by
+// increase_kbit_s_per_s. No report (receiver gone, link cut): B holds. B stays in [min_kbit_s, max_kbit_s].
+// Goodput is not used: one lost IP fragment loses a whole frame, so under loss far less arrives than the link
+// carries.
 //
 // A level ladder (frame rate, quality) ordered from best to cheapest is walked: the best
 // level whose estimated bit rate fits B is used. A level's frame size estimate is the
