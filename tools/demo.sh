@@ -4,7 +4,9 @@
 # recorder; runs the scenario once in MC and once in CC with the same simulated participant;
 # stops every process cleanly; writes runs/<stamp>/ (runs/latest points to it) with the logs,
 # the recording, summary.json and report.md with plots; prints a summary table.
-#   ./cohelm demo [--display] [--scenario NAME] [--participant N] [--seed S] [--out DIR]
+#   ./cohelm demo [--display] [--scenario NAME] [--participant N] [--seed S] [--out DIR] [--secure [SECDIR]]
+# --secure runs every process with DDS Security: with the material in SECDIR (made by
+# `./cohelm security init`) or, without SECDIR, with fresh material made in OUT/security.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BIN="${COHELM_BUILD_DIR:-$ROOT/build}/bin"
@@ -16,6 +18,8 @@ seed=1
 display=()
 out=""
 modes="MC,CC"
+secure=""
+secdir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --display) display=(--display) ;;
@@ -24,7 +28,10 @@ while [ $# -gt 0 ]; do
     --seed) seed="$2"; shift ;;
     --out) out="$2"; shift ;;
     --modes) modes="$2"; shift ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    --secure)
+      secure=1
+      if [ $# -gt 1 ] && [ "${2#-}" = "$2" ]; then secdir="$2"; shift; fi ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     *) echo "demo: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -43,6 +50,15 @@ if [ -z "$out" ]; then
   ln -sfn "$stamp" "$ROOT/runs/latest"
 fi
 mkdir -p "$out/logs"
+if [ -n "$secure" ]; then
+  if [ -z "$secdir" ]; then
+    secdir="$out/security"
+    "$ROOT/tools/security.sh" init "$secdir" --days 2 >"$out/logs/security.log" 2>&1 ||
+      { echo "demo: could not make the security material:" >&2; cat "$out/logs/security.log" >&2; exit 1; }
+  fi
+  export COHELM_SECURITY_DIR="$(cd "$secdir" && pwd)"
+  unset COHELM_SECURITY_ROLE
+fi
 
 declare -A pid
 order=()
@@ -82,7 +98,7 @@ wait_ready() {
   done
 }
 
-echo "demo: scenario $scenario, participant $participant, DDS domain $COHELM_DOMAIN, output $out"
+echo "demo: scenario $scenario, participant $participant, DDS domain $COHELM_DOMAIN, output $out${secure:+, DDS Security from $COHELM_SECURITY_DIR}"
 start vehicle_io --set "sim.scenario=$scenario"
 start vision
 start control

@@ -26,8 +26,34 @@ dds_domainid_t resolve_domain(std::optional<int> cli_domain) {
   return static_cast<dds_domainid_t>(d);
 }
 
-Participant::Participant(dds_domainid_t domain)
-    : domain_(domain),
-      e_(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
+Participant::Participant(dds_domainid_t domain, const SecurityOptions& security)
+    : domain_(domain), security_(security) {
+  if (!security_.enabled()) {
+    e_ = Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant"));
+    return;
+  }
+  domain_e_ = Entity(create_secure_domain(domain, security_));
+  const dds_domainid_t id = domain == DDS_DOMAIN_DEFAULT ? 0 : domain;
+  const dds_entity_t pp = dds_create_participant(id, nullptr, nullptr);
+  if (pp < 0) {
+    // The plugins validate the identity (certificate chain, dates, key) and the signed
+    // governance and permissions here; Cyclone logs the precise reason.
+    const SecurityFiles f = security_files(security_);
+    throw SecurityError(describe_rc("dds_create_participant", pp) + ": the security plugins rejected role " +
+                        security_.role + " (identity " + f.identity_cert + ", permissions " + f.permissions +
+                        ", governance " + f.governance + ", CAs " + f.identity_ca + " and " +
+                        f.permissions_ca + "): expired, not signed by these CAs, or subject not granted");
+  }
+  e_ = Entity(pp);
+}
+
+dds_entity_t Participant::check_access(dds_entity_t rc, const char* what, const std::string& topic) const {
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
+    throw SecurityError(std::string(what) + " on topic " + topic +
+                        ": not allowed by the permissions of role " + security_.role + " (" +
+                        security_files(security_).permissions + ")");
+  }
+  return check(rc, what);
+}
 
 }  // namespace cohelm::dds

@@ -55,9 +55,9 @@ class Topic {
  public:
   Topic(const Participant& pp, const std::string& name)
       : name_(name),
-        e_(check(
+        e_(pp.check_access(
             dds_create_topic(pp.handle(), msgs::Reflect<T>::descriptor(), name.c_str(), nullptr, nullptr),
-            "dds_create_topic")) {}
+            "dds_create_topic", name)) {}
   dds_entity_t handle() const { return e_.handle(); }
   const std::string& name() const { return name_; }
 
@@ -80,8 +80,8 @@ class Writer {
   Writer(const Participant& pp, const std::string& topic, Profile profile, const QosConfig& cfg)
       : topic_(pp, topic) {
     Qos q = make_qos(profile, cfg);
-    e_ =
-        Entity(check(dds_create_writer(pp.handle(), topic_.handle(), q.get(), nullptr), "dds_create_writer"));
+    e_ = Entity(pp.check_access(dds_create_writer(pp.handle(), topic_.handle(), q.get(), nullptr),
+                                "dds_create_writer", topic));
     check(
         dds_set_status_mask(e_.handle(), DDS_PUBLICATION_MATCHED_STATUS | DDS_OFFERED_DEADLINE_MISSED_STATUS |
                                              DDS_LIVELINESS_LOST_STATUS),
@@ -154,8 +154,8 @@ class Reader {
          bool listener_qos = false, int32_t depth = 1)
       : topic_(pp, topic) {
     Qos q = listener_qos ? make_listener_qos(profile, cfg, depth) : make_qos(profile, cfg);
-    e_ =
-        Entity(check(dds_create_reader(pp.handle(), topic_.handle(), q.get(), nullptr), "dds_create_reader"));
+    e_ = Entity(pp.check_access(dds_create_reader(pp.handle(), topic_.handle(), q.get(), nullptr),
+                                "dds_create_reader", topic));
     check(dds_set_status_mask(e_.handle(), DDS_SUBSCRIPTION_MATCHED_STATUS |
                                                DDS_REQUESTED_DEADLINE_MISSED_STATUS |
                                                DDS_LIVELINESS_CHANGED_STATUS | DDS_SAMPLE_LOST_STATUS |

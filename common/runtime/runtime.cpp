@@ -20,8 +20,9 @@ int64_t mono_ns() {
 
 double mono_s() { return static_cast<double>(mono_ns()) * 1e-9; }
 
-Context::Context(std::string name, dds_domainid_t domain, std::shared_ptr<spdlog::logger> log)
-    : name_(std::move(name)), log_(std::move(log)), pp_(domain), stop_gc_(pp_) {}
+Context::Context(std::string name, dds_domainid_t domain, std::shared_ptr<spdlog::logger> log,
+                 const dds::SecurityOptions& security)
+    : name_(std::move(name)), log_(std::move(log)), pp_(domain, security), stop_gc_(pp_) {}
 
 void Context::request_stop() {
   stop_.store(true, std::memory_order_release);
@@ -31,10 +32,12 @@ void Context::request_stop() {
 void Context::ready() {
   if (ready_logged_) return;
   ready_logged_ = true;
+  const std::string sec =
+      pp_.security().enabled() ? " secured as " + pp_.security().role + " from " + pp_.security().dir : "";
   if (pp_.domain() == DDS_DOMAIN_DEFAULT) {
-    log_->info("ready (default domain)");
+    log_->info("ready (default domain){}", sec);
   } else {
-    log_->info("ready (domain {})", pp_.domain());
+    log_->info("ready (domain {}){}", pp_.domain(), sec);
   }
   log_->flush();
 }
@@ -94,6 +97,8 @@ int run_common(int argc, char** argv, const std::string& name, const ExtraOption
   app.add_option("--domain", o.domain, "DDS domain id (default: $COHELM_DOMAIN, else Cyclone's default)");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_option("--security", o.security_dir,
+                 "DDS Security directory made by `cohelm security init` (default: $COHELM_SECURITY_DIR)");
   app.add_flag("--print-config", o.print_config,
                "print every config key with default, range and unit, then exit");
   if (extra) extra(app);
@@ -136,7 +141,12 @@ int run_common(int argc, char** argv, const std::string& name, const ExtraOption
 
   std::unique_ptr<Context> ctx;
   try {
-    ctx = std::make_unique<Context>(name, dds::resolve_domain(o.domain), log);
+    ctx = std::make_unique<Context>(name, dds::resolve_domain(o.domain), log,
+                                    dds::resolve_security(o.security_dir, name));
+  } catch (const dds::SecurityError& e) {
+    log->error("security set-up rejected: {}", e.what());
+    std::cerr << name << ": security set-up rejected: " << e.what() << std::endl;
+    return config::kExitConfigError;
   } catch (const std::exception& e) {
     log->critical("set-up failed: {}", e.what());
     return 1;
@@ -157,6 +167,9 @@ int run_common(int argc, char** argv, const std::string& name, const ExtraOption
     rc = body(*ctx);
   } catch (const config::ConfigError& e) {
     log->error("configuration rejected: {}", e.what());
+    rc = config::kExitConfigError;
+  } catch (const dds::SecurityError& e) {
+    log->error("security set-up rejected: {}", e.what());
     rc = config::kExitConfigError;
   } catch (const std::exception& e) {
     log->critical("stopped by an error: {}", e.what());

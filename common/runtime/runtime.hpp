@@ -2,7 +2,10 @@
 // --log-level, --print-config), logging (spdlog, named after the service), clean shutdown
 // on SIGINT/SIGTERM (exit 0), the DDS participant and a guard condition that wakes the
 // service's waitsets on shutdown, and the one `ready` log line the integration harness
-// waits for. Exit status: 0 clean stop, 2 rejected configuration, 1 any other set-up error.
+// waits for. Exit status: 0 clean stop, 2 rejected configuration or security set-up (a
+// security file that cannot be loaded, a topic the permissions forbid), 1 any other error.
+// With --security DIR (or $COHELM_SECURITY_DIR) the participant runs DDS Security with the
+// service's role (its name, or $COHELM_SECURITY_ROLE) from DIR.
 #pragma once
 
 #include <spdlog/spdlog.h>
@@ -26,7 +29,8 @@ namespace cohelm::runtime {
 /// What a running service gets. Owned by service_main; valid for the run callback's duration.
 class Context {
  public:
-  Context(std::string name, dds_domainid_t domain, std::shared_ptr<spdlog::logger> log);
+  Context(std::string name, dds_domainid_t domain, std::shared_ptr<spdlog::logger> log,
+          const dds::SecurityOptions& security = {});
 
   const std::string& name() const { return name_; }
   spdlog::logger& log() { return *log_; }
@@ -91,6 +95,7 @@ struct CommonOptions {
   std::optional<int> domain;
   std::string log_level{"info"};
   bool print_config{false};
+  std::optional<std::string> security_dir;  ///< --security (else $COHELM_SECURITY_DIR)
 };
 
 /// Locates deploy/config/<service>.yaml: $COHELM_CONFIG_DIR, $COHELM_SOURCE_DIR/deploy/config,

@@ -1,4 +1,4 @@
 # Benchmarks print figures; they are built with the project but are not tests.
-foreach(area dds_roundtrip sim vision haptic)
+foreach(area dds_roundtrip sim vision haptic security)
   add_subdirectory(${area})
 endforeach()

@@ -22,3 +22,5 @@ if [ -x "$ROOT/tests/bench/haptic/run.sh" ]; then
   section "haptic: 1 kHz loop period jitter while the system runs"
   "$ROOT/tests/bench/haptic/run.sh" "$BUILD/bin"
 fi
+section "security: DDS Security cost, plain vs secured (round trip, camera stream, service CPU)"
+"$ROOT/tests/bench/security/run.sh" "$BUILD"

@@ -253,6 +253,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::optional<int> domain;
   app.add_option("--domain", domain, "DDS domain id (default: $COHELM_DOMAIN, else Cyclone's default)");
+  std::optional<std::string> security_dir;
+  app.add_option("--security", security_dir,
+                 "DDS Security directory made by `cohelm security init`, role cohelm-topic or "
+                 "$COHELM_SECURITY_ROLE (default: $COHELM_SECURITY_DIR)");
   Args a;
   auto* c_list = app.add_subcommand("list", "topics seen on the domain");
   c_list->add_option("--duration", a.duration_s, "how long to listen, s")->default_val(2.0);
@@ -283,7 +287,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    dds::Participant pp(dds::resolve_domain(domain));
+    dds::Participant pp(dds::resolve_domain(domain), dds::resolve_security(security_dir, "cohelm-topic"));
     if (c_list->parsed()) return list(pp, a.duration_s);
     std::string type = a.type;
     dds::Profile prof = dds::Profile::Sensor;
@@ -302,6 +306,9 @@ int main(int argc, char** argv) {
       return t.pub(pp, a, prof);
     }
     std::cerr << "cohelm-topic: unknown type '" << type << "'\n";
+    return 2;
+  } catch (const dds::SecurityError& e) {
+    std::cerr << "cohelm-topic: security set-up rejected: " << e.what() << '\n';
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "cohelm-topic: " << e.what() << '\n';

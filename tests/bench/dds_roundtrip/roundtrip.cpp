@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const std::string mode = argv[1];
-  dds::Participant pp(dds::resolve_domain(std::nullopt));
+  // Secured when $COHELM_SECURITY_DIR is set (tests/bench/security), as role cohelm-topic.
+  dds::Participant pp(dds::resolve_domain(std::nullopt), dds::resolve_security(std::nullopt, "cohelm-topic"));
   dds::QosConfig q;
   q.command_deadline_s = 0;  // no deadline: the benchmark measures the data path only
   q.command_lease_s = 0;

@@ -1,0 +1,14 @@
+# DDS Security with real processes over real DDS on loopback (the material is made by
+# tools/security.sh in each test); domains 91-94 are this folder's.
+if(TARGET vehicle_io)
+  cohelm_test(it_security_access SOURCES access_test.cpp LIBS cohelm_test_harness cohelm_dds DOMAIN 91 TIMEOUT 240)
+  cohelm_test(it_security_attacks SOURCES attacks_test.cpp LIBS cohelm_test_harness cohelm_dds DOMAIN 92 TIMEOUT 240)
+  foreach(t it_security_access it_security_attacks)
+    add_dependencies(${t} vehicle_io vision control cohelm-topic)
+  endforeach()
+endif()
+# Captures loopback with tcpdump (root or CAP_NET_RAW); domains 93 (secured) and 94 (plain).
+if(TARGET vehicle_io)
+  cohelm_test(it_security_capture SOURCES capture_test.cpp LIBS cohelm_test_harness cohelm_dds DOMAIN 93 TIMEOUT 240)
+  add_dependencies(it_security_capture vehicle_io cohelm-topic)
+endif()
