@@ -109,11 +109,15 @@ topic_list() {  # TOPICS...
 
 # Cyclone's XML parser of these documents takes no comments: the reasons live here.
 # Every participant must authenticate; discovery and liveliness are encrypted; every topic's
-# payload is encrypted (camera/image as chosen at init, ENCRYPT by default: its measured
-# cost is in the README). The last rule (*) covers renamed topics (topics.* keys); the
-# permissions still name each topic.
+# submessages are encrypted (metadata_protection_kind ENCRYPT: one AES-GCM over the whole
+# DATA submessage, payload included, with the writer's key that only matched readers get;
+# sequence numbers are inside it, so a replayed command is a duplicate). A separate payload
+# encryption (data_protection_kind) would encrypt the payload a second time: measured 5-10 us
+# more per round trip for nothing on our direct links, so it is NONE. camera/image as chosen
+# at init (ENCRYPT by default: its measured cost is in the README). The last rule (*) covers
+# renamed topics (topics.* keys); the permissions still name each topic.
 write_governance() {  # DIR CAMERA_PROTECTION
-  local t data
+  local t meta
   {
     cat <<'EOF'
 <?xml version="1.0" encoding="UTF-8"?>
@@ -130,8 +134,8 @@ write_governance() {  # DIR CAMERA_PROTECTION
       <topic_access_rules>
 EOF
     for t in "${TOPICS[@]}" '*'; do
-      data=ENCRYPT
-      [ "$t" = camera/image ] && data="$2"
+      meta=ENCRYPT
+      [ "$t" = camera/image ] && meta="$2"
         cat <<EOF
         <topic_rule>
           <topic_expression>$t</topic_expression>
@@ -139,8 +143,8 @@ EOF
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>$data</data_protection_kind>
+          <metadata_protection_kind>$meta</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
 EOF
     done

@@ -2,10 +2,13 @@
 # The cost of DDS Security, plain vs secured in one run on loopback (same machine, same
 # build, alternating so that background load hits both alike):
 #  1. round trip of a VelocityCommand (bench_dds_roundtrip, command profile), ROUNDS rounds
-#     of N each; ratio of the medians (target <= 1.5);
-#  2. camera/image stream (bench_security_stream): 40 kB (JPEG-sized) frames at 30 Hz and
-#     920 kB (raw 640x480 RGB) frames as fast as possible, plain and with the camera's
-#     payload ENCRYPT, SIGN or NONE (the governance choice of `security init --camera-protection`);
+#     of N each, plain / secured as `security init` makes it (per-topic submessage ENCRYPT) /
+#     per-topic submessage and payload ENCRYPT (the payload encrypted twice) / RTPS-message
+#     protection instead (rtps ENCRYPT, topics NONE); ratios of the medians (target <= 1.5);
+#  2. camera/image stream (bench_security_stream) at the camera's 30 Hz: 40 kB (JPEG-sized)
+#     and 921.6 kB (raw 640x480 RGB) frames, plain and with the camera's payload ENCRYPT,
+#     SIGN or NONE (the governance choice of `security init --camera-protection`): frames
+#     delivered, latency and CPU of both sides;
 #  3. CPU of each service of the demo, idle loop running (camera, vision, control, console
 #     1 kHz, recorder), plain vs secured, over SECONDS.
 #   tests/bench/security/run.sh [BUILD_DIR] [N] [ROUNDS] [SECONDS]
@@ -32,6 +35,13 @@ for prot in ENCRYPT SIGN NONE; do
     "$TMP/$prot/cohelm-topic/permissions.xml"
   "$ROOT/tools/security.sh" sign "$TMP/$prot"
 done
+cp -a "$TMP/ENCRYPT" "$TMP/RTPS"
+sed -i 's|<rtps_protection_kind>NONE|<rtps_protection_kind>ENCRYPT|; s|<metadata_protection_kind>ENCRYPT|<metadata_protection_kind>NONE|' \
+  "$TMP/RTPS/governance.xml"
+"$ROOT/tools/security.sh" sign "$TMP/RTPS"
+cp -a "$TMP/ENCRYPT" "$TMP/TWICE"
+sed -i 's|<data_protection_kind>NONE|<data_protection_kind>ENCRYPT|' "$TMP/TWICE/governance.xml"
+"$ROOT/tools/security.sh" sign "$TMP/TWICE"
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 
 echo "== 1. VelocityCommand round trip, $ROUNDS x $N, plain and secured alternating"
@@ -45,14 +55,19 @@ roundtrip() {  # SECDIR|""  -> prints the median
   echo "$out" >&2
   echo "$out" | sed -E 's/.*median ([0-9.]+) us.*/\1/'
 }
-plain_m=(); sec_m=()
+plain_m=(); sec_m=(); rtps_m=(); twice_m=()
 for r in $(seq "$ROUNDS"); do
-  echo -n "plain   #$r: " >&2; plain_m+=("$(roundtrip "")")
-  echo -n "secured #$r: " >&2; sec_m+=("$(roundtrip "$TMP/ENCRYPT")")
+  echo -n "plain        #$r: " >&2; plain_m+=("$(roundtrip "")")
+  echo -n "secured      #$r: " >&2; sec_m+=("$(roundtrip "$TMP/ENCRYPT")")
+  echo -n "secured rtps #$r: " >&2; rtps_m+=("$(roundtrip "$TMP/RTPS")")
+  echo -n "payload too  #$r: " >&2; twice_m+=("$(roundtrip "$TMP/TWICE")")
 done
 pm=$(printf '%s\n' "${plain_m[@]}" | median)
 sm=$(printf '%s\n' "${sec_m[@]}" | median)
-awk -v p="$pm" -v s="$sm" 'BEGIN { printf "round trip median of medians: plain %.1f us, secured %.1f us, ratio %.2f (target <= 1.5)\n", p, s, s / p }'
+rm_=$(printf '%s\n' "${rtps_m[@]}" | median)
+tm=$(printf '%s\n' "${twice_m[@]}" | median)
+awk -v p="$pm" -v s="$sm" -v r="$rm_" -v t="$tm" -v l="$(cut -d' ' -f1 /proc/loadavg)" 'BEGIN {
+  printf "round trip median of medians: plain %.1f us, secured %.1f us (ratio %.2f); alternatives: rtps-protected %.1f us (%.2f), payload encrypted too %.1f us (%.2f); target <= 1.5; load average %s\n", p, s, s / p, r, r / p, t, t / p, l }'
 
 echo "== 2. camera/image stream"
 stream() {  # LABEL SECDIR|"" BYTES HZ SECONDS
@@ -65,9 +80,9 @@ stream() {  # LABEL SECDIR|"" BYTES HZ SECONDS
   wait "$sp" || true; unset 'pids[-1]'
   printf '%-22s %s\n%-22s %s\n' "$1" "$po" "" "$(cat "$TMP/sub.out")"
 }
-for spec in "40000 30 8" "920000 0 8"; do
+for spec in "40000 30 8" "921600 30 8"; do
   read -r bytes hz secs <<<"$spec"
-  echo "-- $bytes bytes per frame, ${hz/#0/max} Hz"
+  echo "-- $bytes bytes per frame, $hz Hz"
   stream "plain" "" "$bytes" "$hz" "$secs"
   for prot in ENCRYPT SIGN NONE; do stream "secured, camera $prot" "$TMP/$prot" "$bytes" "$hz" "$secs"; done
 done
