@@ -8,6 +8,7 @@
 #include <signal.h>
 
 #include <cmath>
+#include <ctime>
 
 #include "tests/integration/security/sec_util.hpp"
 #include "tests/integration/vehicle_io/vio_test_util.hpp"
@@ -112,5 +113,49 @@ TEST(SecurityAttacks, OnlyTheControlIdentityMovesTheVehicle) {
   ASSERT_TRUE(truth.latest(still));
   EXPECT_LT(std::abs(still.u_m_s), 0.01);
   EXPECT_TRUE(rogue2->running());
+  EXPECT_EQ(vio->stop(), 0);
+}
+
+// A peer that loses its identity while commanding: control's certificate ends during the
+// run; Cyclone drops the participant at that moment, the command writer is lost to
+// vehicle_io, and the failsafe takes over and stays.
+TEST(SecurityAttacks, CommanderWhoseCertificateExpiresHandsOverToTheFailsafe) {
+  const Material& m = material();
+  constexpr int kValidForS = 20;  // long enough to start both processes on a loaded machine
+  const std::time_t end = std::time(nullptr) + kValidForS;
+  std::tm tm{};
+  gmtime_r(&end, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d%H%M%SZ", &tm);
+  const std::string dir = m.root + "/expiring";
+  const auto issued = security_sh({"issue", m.good, "control", "--out", dir, "--end", stamp});
+  ASSERT_EQ(issued.first, 0) << issued.second;
+
+  dds::Participant pp = observer();
+  Collector<State> state(pp, dds::topics::kVehicleState);
+  Collector<Truth> truth(pp, dds::topics::kSimTruth);
+  auto vio = start_vehicle_io({"--security", m.good});
+  auto cmd = commander("expiring", as_role(dir, "control"));
+  Received<State> on{};
+  ASSERT_TRUE(state.wait_for([](const State& s) { return !s.failsafe && s.commands_applied > 0; },
+                             kValidForS - 5.0, &on))
+      << "commands were not applied before the certificate ended";
+  Received<State> fs{};
+  ASSERT_TRUE(state.wait_for([](const State& s) { return s.failsafe; }, kValidForS + 10.0, &fs, on.recv_s));
+  const double after_end_s = static_cast<double>(fs.v.stamp_ns) * 1e-9 - static_cast<double>(end);
+  std::printf("certificate ended; failsafe (reason %d) %.3f s after its notAfter\n",
+              static_cast<int>(fs.v.failsafe_reason), after_end_s);
+  // notAfter has whole seconds; the expiry timer and the 0.3 s command timeout follow it.
+  EXPECT_GT(after_end_s, -0.05) << "the failsafe fired before the certificate ended";
+  EXPECT_LT(after_end_s, 3.0);
+  EXPECT_TRUE(cmd->running()) << "the commander itself keeps trying; nothing it sends arrives";
+  sleep_s(3.0);
+  for (const auto& r : state.since(fs.recv_s)) {
+    EXPECT_TRUE(r.v.failsafe);
+    EXPECT_EQ(r.v.commands_applied, fs.v.commands_applied);
+  }
+  Truth still{};
+  ASSERT_TRUE(truth.latest(still));
+  EXPECT_LT(std::abs(still.u_m_s), 0.01);
   EXPECT_EQ(vio->stop(), 0);
 }
