@@ -20,7 +20,8 @@ bool has(const std::string& out, const std::string& what) { return out.find(what
 
 TEST(SecurityAccess, ValidIdentityWithoutTheGrantCannotCreateTheCommandWriter) {
   const Material& m = material();
-  for (const std::string role : {"cohelm-topic", "vision", "recorder", "haptic_console"}) {
+  for (const std::string role :
+       {"cohelm-topic", "vision", "recorder", "haptic_console", "vehicle_io", "trial"}) {
     const auto [rc, out] = cohelm::testing::run(
         "pub-as-" + role, {bin("cohelm-topic"), "pub", "control/command", "--json", R"({"v_xi_m_s": 0.2})"},
         std::chrono::seconds(30), as_role(m.good, role));
