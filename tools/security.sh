@@ -25,8 +25,8 @@ umask 077
 ROLES=(vehicle_io vision control haptic_console recorder trial cohelm-topic)
 ORG=cohelm
 # Every topic of common/dds/topics.hpp (DESIGN.md section 3).
-TOPICS=(camera/image vehicle/state vision/path operator/input control/command control/guidance
-  control/status sim/truth mission/path trial/event)
+TOPICS=(camera/image camera/feedback vehicle/state vision/path operator/input control/command
+  control/guidance control/status sim/truth mission/path trial/event)
 
 die() { echo "security: $*" >&2; exit 2; }
 subject_dn() { echo "CN=$1,O=$ORG"; }  # RFC 4514 order, as Cyclone compares it
@@ -35,7 +35,7 @@ subject_dn() { echo "CN=$1,O=$ORG"; }  # RFC 4514 order, as Cyclone compares it
 publishes() {
   case "$1" in
     vehicle_io) echo "vehicle/state camera/image sim/truth mission/path" ;;
-    vision) echo "vision/path" ;;
+    vision) echo "vision/path camera/feedback" ;;
     control) echo "control/command control/guidance control/status" ;;
     haptic_console) echo "operator/input trial/event" ;;
     recorder) echo "" ;;
@@ -45,7 +45,7 @@ publishes() {
 }
 subscribes() {
   case "$1" in
-    vehicle_io) echo "control/command trial/event" ;;
+    vehicle_io) echo "control/command trial/event camera/feedback" ;;
     vision) echo "camera/image vehicle/state mission/path trial/event" ;;
     control) echo "operator/input vision/path vehicle/state mission/path trial/event" ;;
     haptic_console) echo "control/guidance control/status trial/event sim/truth mission/path camera/image vision/path vehicle/state" ;;
