@@ -225,7 +225,8 @@ cmd_init() {
   done
   [ -n "$dir" ] || die "usage: security init DIR [--days N]"
   [[ "$days" =~ ^[1-9][0-9]{0,4}$ ]] || die "--days must be an integer in [1, 99999]: $days"
-  [[ "$camera" =~ ^(ENCRYPT|SIGN|NONE)$ ]] || die "--camera-protection must be ENCRYPT, SIGN or NONE: $camera"
+  [ "$camera" = ENCRYPT ] || [ "$camera" = SIGN ] || [ "$camera" = NONE ] ||
+    die "--camera-protection must be ENCRYPT, SIGN or NONE: $camera"
   [ -e "$dir/ca/identity_ca.key" ] && die "$dir already holds a CA; remove it first or use 'issue' to rotate a role"
   need_openssl
   mkdir -p "$dir/ca"

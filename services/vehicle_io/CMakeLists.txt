@@ -1,12 +1,18 @@
 add_subdirectory(core/sim)
+add_subdirectory(core/mavlink)
 add_subdirectory(core/render)
+add_subdirectory(core/video)
+add_subdirectory(core/ardusub_sim)
 
-# The backends behind backend.hpp; `sim` needs both cores.
+# The backends behind backend.hpp: `sim` needs the sim and render cores, `mavlink` the
+# MAVLink core.
 cohelm_library(vehicle_io_backends
-  SOURCES sim_backend.cpp
-  PUBLIC_LIBS vehicle_io_sim_core vehicle_io_render_core cohelm_scenario cohelm_geometry)
+  SOURCES sim_backend.cpp mavlink_backend.cpp
+  PUBLIC_LIBS vehicle_io_sim_core vehicle_io_render_core vehicle_io_mavlink_core cohelm_scenario cohelm_geometry spdlog::spdlog)
 # The node as a library too: the trial runner loads vehicle_io.yaml through the same
 # describe() so a lockstep study simulates the vehicle the live service simulates.
 cohelm_library(vehicle_io_node SOURCES vehicle_io_node.cpp
-  PUBLIC_LIBS vehicle_io_backends cohelm_runtime cohelm_dds cohelm_config)
+  PUBLIC_LIBS vehicle_io_backends vehicle_io_video_core cohelm_runtime cohelm_dds cohelm_config)
 cohelm_executable(vehicle_io SOURCES main.cpp LIBS vehicle_io_node)
+# The ArduSub stand-in: the simulator behind MAVLink on UDP (tests and the mavlink demo).
+cohelm_executable(ardusub_sim SOURCES ardusub_sim_main.cpp LIBS vehicle_io_ardusub_sim_core CLI11::CLI11)

@@ -12,10 +12,98 @@
 #include <thread>
 #include <vector>
 
+#include "common/dds/json.hpp"
 #include "common/dds/typed.hpp"
 #include "common/scenario/scenario.hpp"
 
 namespace cohelm::vehicle_io {
+
+namespace {
+
+void describe_mavlink(config::Binder& b, Config& c) {
+  MavlinkBackendParams& m = c.mavlink;
+  mavlink::GcsParams& g = m.gcs;
+  b.text("mavlink.link", m.link,
+         "udpin (bind host:port, answer the vehicle: BlueOS topside) or udpout (send to host:port)");
+  b.text("mavlink.host", m.host,
+         "udpin: IPv4 address to bind; udpout: the vehicle's or mavlink-router's IPv4 address");
+  b.integer("mavlink.port", m.port, 1, 65535, "1",
+            "udpin: port to bind (BlueOS: 14550); udpout: destination port");
+  b.integer("mavlink.sysid", c.mavlink_sysid, 1, 255, "1",
+            "our system id; ArduSub takes MANUAL_CONTROL only from SYSID_MYGCS (255)");
+  b.integer("mavlink.compid", c.mavlink_compid, 0, 255, "1",
+            "our component id (190: MAV_COMP_ID_MISSIONPLANNER)");
+  b.integer("mavlink.target_system", c.mavlink_target_system, 1, 255, "1", "the vehicle's system id");
+  b.integer("mavlink.target_component", c.mavlink_target_component, 0, 255, "1",
+            "the autopilot's component id (armed and mode come only from it)");
+  b.num("mavlink.heartbeat_hz", g.heartbeat_hz, 0.2, 10.0, "Hz",
+        "our GCS HEARTBEAT (ArduSub's GCS failsafe fires after 5 s without)");
+  b.num("mavlink.manual_control_hz", g.manual_hz, 25.0, 100.0, "Hz",
+        "MANUAL_CONTROL rate, sent always (neutral in failsafe, never silence)");
+  b.integer("mavlink.mode", c.mavlink_mode, 0, 255, "1",
+            "mode set on connection (ArduSub: 2 ALT_HOLD, 0 STABILIZE, 19 MANUAL)");
+  b.flag("mavlink.set_mode", g.set_mode,
+         "set mavlink.mode when the vehicle is first heard (and after a link loss)");
+  b.num("mavlink.ack_timeout_s", g.ack_timeout_s, 0.05, 5.0, "s",
+        "a COMMAND_LONG without COMMAND_ACK is resent after this");
+  b.integer("mavlink.max_retries", g.max_retries, 0, 20, "1",
+            "resends of a COMMAND_LONG before it is given up");
+  b.num("mavlink.link_timeout_s", g.link_timeout_s, 0.5, 30.0, "s",
+        "no vehicle HEARTBEAT for this long: link_ok false, vehicle shown disarmed");
+  b.num("mavlink.telemetry_timeout_s", m.telemetry_timeout_s, 0.05, 10.0, "s",
+        "ATTITUDE or SCALED_PRESSURE2 older than this: telemetry_stale");
+  b.num("mavlink.attitude_hz", g.attitude_hz, 0.0, 200.0, "Hz",
+        "ATTITUDE rate requested with SET_MESSAGE_INTERVAL (0: not requested)");
+  b.num("mavlink.pressure_hz", g.pressure_hz, 0.0, 200.0, "Hz",
+        "SCALED_PRESSURE2 (depth) rate requested (0: not requested)");
+  b.num("mavlink.sys_status_hz", g.sys_status_hz, 0.0, 50.0, "Hz",
+        "SYS_STATUS (battery) rate requested (0: not requested)");
+  b.num("mavlink.surface_pressure_hpa", m.surface_pressure_hpa, 800.0, 1200.0, "hPa",
+        "absolute pressure at the surface: depth = (p - this) * 100 / (rho g)");
+  b.num("mavlink.water_density_kg_m3", m.water_density_kg_m3, 990.0, 1050.0, "kg/m^3",
+        "997 fresh water, 1025 sea water");
+  b.num("mavlink.heading_offset_rad", m.heading_offset_rad, -7.0, 7.0, "rad",
+        "map heading = this - ATTITUDE.yaw (1.5708: map y points north)");
+  b.num("mavlink.log_quiet_s", m.log_quiet_s, 0.1, 60.0, "s",
+        "bad frames are logged once per burst; a burst ends after this quiet time");
+  b.num("mavlink.ardusub.js_gain", m.ardusub.js_gain, 0.1, 1.0, "1",
+        "the vehicle's JS_GAIN_DEFAULT (pulse = 1500 + 0.4 * gain * stick)");
+  b.num("mavlink.ardusub.acro_yaw_p", m.ardusub.acro_yaw_p, 0.5, 10.0, "1/s",
+        "the vehicle's ACRO_YAW_P (yaw rate cdeg/s per cdeg of stick angle)");
+  b.num("mavlink.ardusub.yaw_dead_zone_us", m.ardusub.yaw_dead_zone_us, 0.0, 200.0, "us",
+        "the vehicle's RC4_DZ (yaw dead zone)");
+  mavlink::FeedForwardParams& f = m.feed_forward;
+  b.num("mavlink.vehicle.x_u_n_s_m", f.x_u_n_s_m, -100.0, 0.0, "N s/m",
+        "linear surge damping X_u of the vehicle (feed-forward; as sim.hydro)");
+  b.num("mavlink.vehicle.x_uu_n_s2_m2", f.x_uu_n_s2_m2, -200.0, 0.0, "N s^2/m^2",
+        "quadratic surge damping X_u|u|");
+  b.num("mavlink.vehicle.y_v_n_s_m", f.y_v_n_s_m, -100.0, 0.0, "N s/m", "linear sway damping Y_v");
+  b.num("mavlink.vehicle.y_vv_n_s2_m2", f.y_vv_n_s2_m2, -200.0, 0.0, "N s^2/m^2",
+        "quadratic sway damping Y_v|v|");
+  b.num("mavlink.vehicle.max_surge_n", f.max_surge_n, 1.0, 1000.0, "N",
+        "surge force at full forward thrust (the sim's largest pure surge: 4 x 40 N x cos 45 deg)");
+  b.num("mavlink.vehicle.max_sway_n", f.max_sway_n, 1.0, 1000.0, "N",
+        "sway force at full lateral thrust (the sim's largest pure sway: 4 x 30 N x cos 45 deg)");
+  b.num("mavlink.depth.gain_per_m", f.depth_gain_per_m, 0.0, 5000.0, "1/m",
+        "z stick offset from 500 per m of depth error (ALT_HOLD climb demand)");
+  b.num("mavlink.depth.band_m", f.depth_band_m, 0.0, 1.0, "m",
+        "depth error below which z stays neutral (500)");
+  b.num("mavlink.depth.max_climb_stick", f.max_climb_stick, 0.0, 500.0, "1",
+        "largest |z - 500| of the depth demand");
+}
+
+}  // namespace
+
+MavlinkBackendParams mavlink_params(const Config& c) {
+  MavlinkBackendParams p = c.mavlink;
+  p.gcs.self.sysid = static_cast<std::uint8_t>(c.mavlink_sysid);
+  p.gcs.self.compid = static_cast<std::uint8_t>(c.mavlink_compid);
+  p.gcs.target_system = static_cast<std::uint8_t>(c.mavlink_target_system);
+  p.gcs.target_component = static_cast<std::uint8_t>(c.mavlink_target_component);
+  p.gcs.mode = static_cast<std::uint32_t>(c.mavlink_mode);
+  p.camera_mount_height_m = c.sim.mount_height_m;
+  return p;
+}
 
 void describe(config::Binder& b, Config& c) {
   sim::SimVehicleParams& v = c.sim.vehicle;
@@ -142,8 +230,32 @@ void describe(config::Binder& b, Config& c) {
   b.num("rates.stats_period_s", c.rates.stats_period_s, 0.0, 3600.0, "s",
         "loop statistics log line (0: never)");
 
+  video::BudgetParams& vb = c.video;
+  b.flag(
+      "video.adaptive", vb.adaptive,
+      "fit camera/image to the link: frame rate, then JPEG quality, follow the budget and camera/feedback");
+  b.num("video.max_kbit_s", vb.max_kbit_s, 50.0, 1.0e6, "kbit/s",
+        "budget ceiling: the link's share for video");
+  b.num("video.min_kbit_s", vb.min_kbit_s, 10.0, 1.0e6, "kbit/s", "budget floor");
+  b.num(
+      "video.start_kbit_s", vb.start_kbit_s, 10.0, 1.0e6, "kbit/s",
+      "budget at start, grown while delivery is clean (on a narrow tether start lower: flooding the link at "
+      "once starves discovery)");
+  b.num("video.loss_threshold_frac", vb.loss_threshold_frac, 0.05, 0.99, "1",
+        "delivered fraction of the frames below this: back off");
+  b.num("video.recover_threshold_frac", vb.recover_threshold_frac, 0.1, 1.0, "1",
+        "delivered fraction at or above this: the budget grows");
+  b.num("video.decrease_factor", vb.decrease_factor, 0.1, 0.95, "1", "multiplicative back-off of the budget");
+  b.num("video.increase_kbit_s_per_s", vb.increase_kbit_s_per_s, 0.0, 1.0e5, "kbit/s per s",
+        "growth of the budget while delivery is clean");
+  b.num("video.feedback_timeout_s", vb.feedback_timeout_s, 0.1, 60.0, "s",
+        "no camera/feedback for this long: the budget holds (no growth)");
+  b.num("video.probe_interval_s", vb.probe_interval_s, 0.0, 600.0, "s",
+        "after a back-off the budget grows only to 95 % of the rate that failed, for this long");
+
   dds::describe(b, c.qos);
   dds::topics::describe(b, c.topics);
+  describe_mavlink(b, c);
 }
 
 SimBackendParams sim_params(const Config& c) {
@@ -167,6 +279,7 @@ using Command = cohelm_control_VelocityCommand;
 using State = cohelm_vehicle_VehicleState;
 using Truth = cohelm_sim_SimTruth;
 using Image = cohelm_camera_CameraImage;
+using Feedback = cohelm_camera_CameraFeedback;
 using PathMap = cohelm_mission_PathMap;
 using TrialEvent = cohelm_mission_TrialEvent;
 
@@ -249,9 +362,13 @@ class Node {
     if (be_.has_truth())
       truth_w_ = std::make_unique<dds::Writer<Truth>>(ctx.participant(), cfg.topics.sim_truth,
                                                       profile_of(dds::topics::kSimTruth), cfg.qos);
-    if (be_.camera() != nullptr)
+    if (be_.camera() != nullptr) {
       image_w_ = std::make_unique<dds::Writer<Image>>(ctx.participant(), cfg.topics.camera_image,
                                                       profile_of(dds::topics::kCameraImage), cfg.qos);
+      feedback_r_ =
+          std::make_unique<dds::Reader<Feedback>>(ctx.participant(), cfg.topics.camera_feedback,
+                                                  profile_of(dds::topics::kCameraFeedback), cfg.qos, true, 8);
+    }
   }
 
   ~Node() {
@@ -289,6 +406,11 @@ class Node {
       const bool changed = note_failsafe(g);
       be_.apply({g.setpoint.u_m_s, g.setpoint.v_m_s, g.setpoint.r_rad_s, g.failsafe ? -1.0 : depth_target_m_},
                 gate_.armed());
+      if (accepted_seq_ != applied_seq_ && !g.failsafe) {
+        // The latency budget's last hop: when the newest accepted command reached the backend.
+        applied_seq_ = accepted_seq_;
+        applied_ns_ = dds::now_ns();
+      }
       be_.advance(dt_s * rate_factor_, dds::now_ns());
 
       if (truth_w_ && truth_due.due()) publish_truth();
@@ -417,6 +539,7 @@ class Node {
       }
       if (why == nullptr) {
         depth_target_m_ = c.depth_m;
+        accepted_seq_ = c.seq;
         if (burst_ > 0) ctx_.log().info("control/command valid again after {} dropped", burst_);
         burst_ = 0;
         return;
@@ -478,6 +601,13 @@ class Node {
     s.battery_v = m.battery_v;
     s.commands_applied = applied();
     s.commands_dropped = dropped();
+    s.command_seq = applied_seq_;
+    s.command_applied_ns = applied_ns_;
+    s.link_ok = m.link_ok;
+    s.link_age_s = m.link_age_s;
+    s.telemetry_stale = m.telemetry_stale;
+    s.vehicle_mode = m.vehicle_mode;
+    s.link_errors = m.link_errors;
     state_w_.write(s);
   }
 
@@ -514,9 +644,30 @@ class Node {
         setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), cfg_.rates.camera_nice) != 0)
       ctx_.log().warn("camera thread: could not lower its priority: {}", std::strerror(errno));
     runtime::RateLoop loop(cfg_.rates.camera_hz);
+    video::BudgetParams bp = cfg_.video;
+    bp.ladder = video::default_ladder(cfg_.rates.camera_hz);
+    // A quality-85 frame of the rendered pool is about 0.06 bytes a pixel (18 KB at 640x480).
+    bp.initial_frame_bytes = 0.06 * cfg_.camera_width_px * cfg_.camera_height_px;
+    for (auto& l : bp.ladder) l.quality = std::min(l.quality, cfg_.sim.jpeg_quality);
+    video::VideoBudget budget(bp);
+    const bool adaptive = cfg_.video.adaptive && cam.set_jpeg_quality(budget.current().quality);
+    if (cfg_.video.adaptive && !adaptive)
+      ctx_.log().warn("video: this camera cannot change its encoding; only the frame rate adapts");
+    double next_publish_s = 0.0;
     CameraFrame f;
     bool failing = false;
     while (loop.next(ctx_) && !stop_camera_.load()) {
+      const double now_s = runtime::mono_s();
+      if (cfg_.video.adaptive && fit_video(budget, cam, adaptive, now_s)) {
+        const auto& l = budget.current();
+        ctx_.log().info(
+            "video: {:.0f} Hz, JPEG quality {} (budget {:.0f} kbit/s, {:.0f} % of the frames delivered)",
+            l.fps, l.quality, budget.budget_kbit_s(), 100.0 * budget.delivered_frac());
+      }
+      // Frames beyond the level's rate are not rendered at all (the seq stays contiguous
+      // over the frames sent, so the receiver's gaps are losses on the link).
+      if (now_s + 0.25 * loop.period_s() < next_publish_s) continue;
+      next_publish_s = std::max(next_publish_s + 1.0 / budget.current().fps, now_s - loop.period_s());
       if (!cam.grab(f)) {
         // No frame yet is not a failure; a rising error count is, logged once per run of them.
         const uint64_t e = cam.errors();
@@ -543,10 +694,27 @@ class Node {
       im.offset_xi_m = f.model.offset_body_m.x;
       im.offset_eta_m = f.model.offset_body_m.y;
       borrow(im.data, f.bytes);
-      if (image_w_->write(im)) frames_.fetch_add(1);
+      if (image_w_->write(im)) {
+        frames_.fetch_add(1);
+        budget.on_sent(now_s, f.seq, f.bytes.size(), budget.level());
+      }
       camera_work_max_ms_.store(std::max(camera_work_max_ms_.load(), loop.stats().work_max_ms));
       loop.stats().reset_window();
     }
+  }
+
+  // Feeds the receiver's reports to the budget; true when the level changed (and the
+  // camera was told its new quality).
+  bool fit_video(video::VideoBudget& budget, CameraSource& cam, bool set_quality, double now_s) {
+    bool changed = false;
+    feedback_r_->take_each([&](const Feedback& fb, const dds_sample_info_t&) {
+      if (!dds::all_finite(fb) || !(fb.window_s > 0.0) || fb.window_s > 60.0) return;
+      changed |= budget.on_feedback(
+          now_s, {fb.first_seq, fb.last_seq, fb.frames_received, fb.bytes_received, fb.window_s});
+    });
+    changed |= budget.tick(now_s);
+    if (changed && set_quality) cam.set_jpeg_quality(budget.current().quality);
+    return changed;
   }
 
   void log_stats(const runtime::CycleStats& st, double realtime) {
@@ -569,7 +737,9 @@ class Node {
   dds::Writer<State> state_w_;
   dds::Writer<PathMap> mission_w_;
   std::unique_ptr<dds::Writer<Truth>> truth_w_;
-  std::unique_ptr<dds::Writer<Image>> image_w_;  // written by the camera thread only
+  std::unique_ptr<dds::Writer<Image>> image_w_;
+  std::unique_ptr<dds::Reader<Feedback>>
+      feedback_r_;  // camera thread only  // written by the camera thread only
 
   double depth_target_m_{-1.0};
   uint32_t applied_base_{0};
@@ -583,6 +753,9 @@ class Node {
   sim::FailsafeReason last_reason_{sim::FailsafeReason::kNoCommand};
   bool have_start_{false};
   int64_t last_start_stamp_ns_{0};
+  uint32_t accepted_seq_{0};  // seq of the newest command the gate accepted
+  uint32_t applied_seq_{0};   // ... and of the one last handed to the backend, at applied_ns_
+  int64_t applied_ns_{0};
   uint32_t last_start_index_{0};
 
   std::thread camera_thread_;
@@ -605,16 +778,17 @@ void check_consistent(const Config& c, double rate_factor) {
          " m) so the camera stays under water");
   if (c.sim.start_depth_m < shallowest)
     fail("sim.start_depth_m: must be >= camera.mount_height_m + 0.05 (" + std::to_string(shallowest) + " m)");
+  try {
+    video::validate(c.video);
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("video.") + e.what());
+  }
 }
 
 }  // namespace
 
 int run(runtime::Context& ctx, const Config& cfg, const Options& opt) {
-  if (opt.backend == "mavlink") {
-    throw config::ConfigError(
-        "--backend mavlink: not built yet (the ArduSub backend comes with a later issue); use --backend sim");
-  }
-  if (opt.backend != "sim")
+  if (opt.backend != "sim" && opt.backend != "mavlink")
     throw config::ConfigError("--backend " + opt.backend + ": unknown (sim, mavlink)");
   const double rate_factor = opt.rate_factor.value_or(cfg.rate_factor);
   check_consistent(cfg, rate_factor);
@@ -626,10 +800,22 @@ int run(runtime::Context& ctx, const Config& cfg, const Options& opt) {
     throw config::ConfigError(std::string("sim.scenario: ") + e.what());
   }
   std::unique_ptr<Backend> be;
-  try {
-    be = std::make_unique<SimBackend>(sc, sim_params(cfg));
-  } catch (const std::invalid_argument& e) {
-    throw config::ConfigError(std::string("sim backend rejected its parameters: ") + e.what());
+  if (opt.backend == "mavlink") {
+    if (cfg.mavlink.link != "udpin" && cfg.mavlink.link != "udpout")
+      throw config::ConfigError("mavlink.link: " + cfg.mavlink.link + ": must be udpin or udpout");
+    if (cfg.mavlink_sysid == cfg.mavlink_target_system)
+      throw config::ConfigError("mavlink.sysid: must differ from mavlink.target_system");
+    try {
+      be = std::make_unique<MavlinkBackend>(mavlink_params(cfg), ctx.logger());
+    } catch (const std::runtime_error& e) {
+      throw config::ConfigError(e.what());
+    }
+  } else {
+    try {
+      be = std::make_unique<SimBackend>(sc, sim_params(cfg));
+    } catch (const std::invalid_argument& e) {
+      throw config::ConfigError(std::string("sim backend rejected its parameters: ") + e.what());
+    }
   }
   Node node(ctx, cfg, sc, *be, rate_factor);
   return node.run();

@@ -18,9 +18,13 @@ if [ -x "$BUILD/bin/bench_vision" ]; then
   section "vision: ms per frame beside raw apriltag and bare JPEG decode"
   "$BUILD/bin/bench_vision"
 fi
+section "latency: camera to thrusters, per hop, event-driven vs periodic control, ddsperf floor"
+"$ROOT/tests/bench/latency/run.sh" "$BUILD" 20
 if [ -x "$ROOT/tests/bench/haptic/run.sh" ]; then
   section "haptic: 1 kHz loop period jitter while the system runs"
   "$ROOT/tests/bench/haptic/run.sh" "$BUILD/bin"
 fi
+section "mavlink: vehicle_io --backend mavlink (MANUAL_CONTROL rate and jitter, command latency, CPU)"
+BIN="$BUILD/bin" "$ROOT/tests/bench/mavlink/run.sh" 20 2>&1 | grep -E '^(MANUAL_CONTROL|command|vehicle_io CPU)' || true
 section "security: DDS Security cost, plain vs secured (round trip, camera stream, service CPU)"
 "$ROOT/tests/bench/security/run.sh" "$BUILD"

@@ -3,6 +3,7 @@
 // gets the last sample.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <type_traits>
 
 #include "common/dds/json.hpp"
@@ -68,7 +69,7 @@ nlohmann::ordered_json sample_for(std::string_view type_name) {
 TEST(TopicTool, EveryTypeArrivesFieldForField) {
   std::size_t n = 0;
   const dds::topics::Info* all = dds::topics::all(n);
-  ASSERT_EQ(n, 10u);
+  ASSERT_EQ(n, 11u);  // DESIGN.md section 3, plus camera/feedback (the tether issue)
   for (std::size_t i = 0; i < n; ++i) {
     const std::string topic(all[i].name);
     SCOPED_TRACE(topic);
@@ -90,6 +91,103 @@ TEST(TopicTool, EveryTypeArrivesFieldForField) {
     }
     EXPECT_EQ(got, expected) << "sent " << expected.dump() << "\ngot  " << got.dump();
   }
+}
+
+// The test above checks every type but builds both sides through the same field
+// reflection, so a field named after its neighbour on both sides would pass. Here one
+// side is C code that names each field (compiled against the idlc types, no reflection)
+// and the other is JSON written out in the test.
+namespace {
+// Writes a C sample on topic until `cohelm-topic echo --json` prints one; returns what it printed.
+template <class T>
+nlohmann::ordered_json echo_of(const std::string& topic, const T& sample, dds::Profile profile) {
+  dds::Participant pp(dds::resolve_domain(std::nullopt));
+  dds::Writer<T> w(pp, topic, profile, dds::QosConfig{});
+  Process echo("echo typed " + topic,
+               {bin("cohelm-topic"), "echo", topic, "--json", "--count", "1", "--timeout", "20"});
+  // Written until the echo got one (it may join after the first writes).
+  std::optional<int> rc;
+  for (int i = 0; i < 200 && !rc; ++i) {
+    w.write(sample);
+    rc = echo.wait_exit(std::chrono::milliseconds(100));
+  }
+  EXPECT_TRUE(rc.has_value()) << "echo did not finish";
+  EXPECT_EQ(rc.value_or(-1), 0);
+  nlohmann::ordered_json got;
+  for (const std::string& line : echo.lines())
+    if (!line.empty() && line[0] == '{') got = nlohmann::ordered_json::parse(line);
+  return got;
+}
+}  // namespace
+
+TEST(TopicTool, TypedSampleEchoesAsLiteralJson) {
+  cohelm_control_VelocityCommand c{};
+  c.stamp_ns = 1234567890123;
+  c.seq = 42;
+  c.v_xi_m_s = 0.25;
+  c.v_eta_m_s = -0.125;
+  c.omega_rad_s = 0.375;
+  c.depth_m = 1.5;
+  c.mode = cohelm_control_MODE_CC;
+  const auto cmd = echo_of(std::string(dds::topics::kControlCommand), c, dds::Profile::Command);
+  EXPECT_EQ(cmd, nlohmann::ordered_json::parse(
+                     R"({"stamp_ns": 1234567890123, "seq": 42, "v_xi_m_s": 0.25, "v_eta_m_s": -0.125,
+                         "omega_rad_s": 0.375, "depth_m": 1.5, "mode": "MODE_CC"})"))
+      << cmd.dump();
+
+  cohelm_input_OperatorInput op{};
+  op.stamp_ns = 987654321;
+  op.seq = 7;
+  op.stick_x = 0.5;
+  op.phi_y_rad = -0.0625;
+  op.speed_m_s = 0.1875;
+  op.assist_off = true;
+  op.mode_request = cohelm_input_MODE_REQUEST_MC;
+  op.device_ok = false;
+  op.hand_force_n = 2.75;
+  const auto in = echo_of(std::string(dds::topics::kOperatorInput), op, dds::Profile::Command);
+  EXPECT_EQ(in, nlohmann::ordered_json::parse(
+                    R"({"stamp_ns": 987654321, "seq": 7, "stick_x": 0.5, "phi_y_rad": -0.0625,
+                        "speed_m_s": 0.1875, "assist_off": true, "mode_request": "MODE_REQUEST_MC",
+                        "device_ok": false, "hand_force_n": 2.75})"))
+      << in.dump();
+}
+
+TEST(TopicTool, LiteralJsonArrivesAsTypedSample) {
+  dds::Participant pp(dds::resolve_domain(std::nullopt));
+  dds::Reader<cohelm_perception_PathObservation> r(pp, std::string(dds::topics::kVisionPath),
+                                                   dds::Profile::Command, dds::QosConfig{});
+  Process pub("pub literal", {bin("cohelm-topic"), "pub", "vision/path", "--json",
+                              R"({"stamp_ns": 111, "frame_stamp_ns": 222, "frame_seq": 3, "valid": true,
+                   "status": "OBS_LOW_CONFIDENCE", "e2_m": 0.0125, "e3_rad": -0.5, "rho_1_m": 2.25,
+                   "rho_from_tag": true, "confidence": 0.75, "last_tag_id": 17, "tag_ids": [5, 9],
+                   "latency_ms": 4.5})",
+                              "--count", "50", "--rate", "10", "--wait-match", "10"});
+  dds::Owned<cohelm_perception_PathObservation> s;
+  bool got = false;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!got && std::chrono::steady_clock::now() < until) {
+    r.wait(std::chrono::milliseconds(200));
+    got = r.take_latest(s);
+  }
+  pub.stop();
+  ASSERT_TRUE(got) << "no sample";
+  const cohelm_perception_PathObservation& o = s.get();
+  EXPECT_EQ(o.stamp_ns, 111);
+  EXPECT_EQ(o.frame_stamp_ns, 222);
+  EXPECT_EQ(o.frame_seq, 3u);
+  EXPECT_TRUE(o.valid);
+  EXPECT_EQ(o.status, cohelm_perception_OBS_LOW_CONFIDENCE);
+  EXPECT_EQ(o.e2_m, 0.0125);
+  EXPECT_EQ(o.e3_rad, -0.5);
+  EXPECT_EQ(o.rho_1_m, 2.25);
+  EXPECT_TRUE(o.rho_from_tag);
+  EXPECT_EQ(o.confidence, 0.75);
+  EXPECT_EQ(o.last_tag_id, 17);
+  ASSERT_EQ(o.tag_ids._length, 2u);
+  EXPECT_EQ(o.tag_ids._buffer[0], 5);
+  EXPECT_EQ(o.tag_ids._buffer[1], 9);
+  EXPECT_EQ(o.latency_ms, 4.5);
 }
 
 TEST(TopicTool, LateJoinerOfLatchedTopicGetsLastSample) {

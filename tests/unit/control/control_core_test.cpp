@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/stickmap/guidance_range.hpp"
 #include "services/control/core/control_core.hpp"
 #include "services/control/core/stick_map.hpp"
 #include "tests/unit/control/kinematics.hpp"
@@ -340,6 +341,41 @@ TEST(ControlCore, BlendIsC2AtItsEnds) {
   EXPECT_NEAR((blend_profile(0.5 + h) - blend_profile(0.5 - h)) / (2 * h), 15.0 / 8.0, 1e-6);
 }
 
+TEST(ControlCore, GuidanceStaysInsideTheConsolesRangesAtAnyStep) {
+  // The console dropped guidance samples as "out-of-range gain, blend or phi_d": the
+  // quintic rounds to up to 2e-15 above 1 for sigma just below 1, which a variable step
+  // (a shaped tether, or the event-driven node) reaches. Before the clamp 4127 of these
+  // 25 million phases gave a blend > 1.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> near_one(0.99, 1.0);
+  int bad = 0;
+  for (int i = 0; i < 2'000'000; ++i) {
+    if (!stickmap::guidance_out_of_range(0.0, 0.0, 0.0, blend_profile(near_one(rng))).empty()) ++bad;
+  }
+  EXPECT_EQ(bad, 0);
+  // The core itself, stepped 1-20 ms apart through repeated hand-overs.
+  const ControlParams p;
+  ControlCore core(p);
+  std::uniform_real_distribution<double> dt_s(0.001, 0.02);
+  std::int64_t t = 0;
+  int outputs = 0;
+  int active = 0;
+  for (int i = 0; i < 200'000; ++i) {
+    t += at(dt_s(rng));
+    const bool valid = (i / 300) % 2 == 0;  // path valid for a few seconds, then lost
+    const ControlOutputs o =
+        core.step(inputs(op_at(t, 0.2, 0.1 * std::sin(i * 1e-3)), path_at(t, 0.1, 0.3, 0.5, valid), t), t);
+    const GuidanceOut& g = o.guidance;
+    const std::string_view field =
+        stickmap::guidance_out_of_range(g.phi_d_rad, g.kp_n_rad, g.kd_n_s_rad, g.blend);
+    EXPECT_TRUE(field.empty()) << field << " at step " << i;
+    ++outputs;
+    if (g.blend == 1.0) ++active;
+  }
+  EXPECT_EQ(outputs, 200'000);
+  EXPECT_GT(active, 1000);  // the blend really reached 1 many times
+}
+
 TEST(ControlCore, PathBackDuringFadeOutWaitsForZeroThenBlendsIn) {
   // Held values fade to zero before live ones blend in, so the command never jumps
   // between the old and the new law output.
@@ -447,11 +483,15 @@ TEST(InputChecks, StepIgnoresBadSamplesAndStaysFinite) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_int_distribution<int> pick(0, 11);
+  // Each kind of bad value is drawn (counted below, so a generator that never draws one
+  // fails instead of passing quietly).
+  int n_nan = 0, n_pos_inf = 0, n_neg_inf = 0, n_huge = 0;
   auto wild = [&](double scale) {
     const int k = pick(rng);
-    if (k == 0) return kNaN;
-    if (k == 1) return k == 1 ? kInf : -kInf;
-    if (k == 2) return 1e300 * u(rng);
+    if (k == 0) return ++n_nan, kNaN;
+    if (k == 1) return ++n_pos_inf, kInf;
+    if (k == 2) return ++n_neg_inf, -kInf;
+    if (k == 3) return ++n_huge, 1e300 * u(rng);
     return scale * u(rng);
   };
   ControlCore core(p);
@@ -471,6 +511,11 @@ TEST(InputChecks, StepIgnoresBadSamplesAndStaysFinite) {
     ASSERT_LE(std::abs(o.command.omega_rad_s), p.omega_max_rad_s);
     ASSERT_LE(std::abs(o.guidance.phi_d_rad), p.phi_max_rad);
   }
+  // 20000 steps x 6 wild fields, 1/12 each: about 10000 of every kind.
+  EXPECT_GT(n_nan, 5000);
+  EXPECT_GT(n_pos_inf, 5000);
+  EXPECT_GT(n_neg_inf, 5000);
+  EXPECT_GT(n_huge, 5000);
 }
 
 }  // namespace
