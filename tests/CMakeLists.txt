@@ -1,4 +1,5 @@
 add_subdirectory(unit)
+add_subdirectory(mcap)
 add_subdirectory(integration)
 add_subdirectory(bench)
 add_subdirectory(fuzz)

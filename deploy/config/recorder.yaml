@@ -5,6 +5,7 @@ record:
   flush_period_s: 0.5  # [0.05, 1] s; files are flushed at least this often, so a crash loses at most this much
   fsync: false  # true or false; also fdatasync on every flush, so a power loss loses at most a period
   camera_every_n: 1  # [0, 1000] 1; keep every n-th camera frame as a file (0: none, 1: all); every frame's metadata is kept
+  mcap: true  # true or false; also write recording.mcap: every sample as received (CDR), one chunk per flush, for Foxglove
 dds:
   command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it
   command_lease_s: 0.5  # [0.05, 30] s; liveliness lease of the command profile: a killed writer is declared not alive after it

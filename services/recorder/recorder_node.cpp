@@ -10,10 +10,13 @@
 #include <sstream>
 #include <thread>
 
+#include <dds/ddsi/ddsi_serdata.h>
+
 #include "common/dds/csv.hpp"
 #include "common/dds/json.hpp"
 #include "common/dds/typed.hpp"
 #include "services/recorder/core/layout.hpp"
+#include "services/recorder/core/mcap_writer.hpp"
 
 #ifndef COHELM_VERSION
 #define COHELM_VERSION "unknown"
@@ -28,6 +31,8 @@ void describe(config::Binder& b, Config& c) {
   b.flag("record.fsync", c.fsync, "also fdatasync on every flush, so a power loss loses at most a period");
   b.integer("record.camera_every_n", c.camera_every_n, 0, 1000, "1",
             "keep every n-th camera frame as a file (0: none, 1: all); every frame's metadata is kept");
+  b.flag("record.mcap", c.mcap,
+         "also write recording.mcap: every sample as received (CDR), one chunk per flush, for Foxglove");
   dds::describe(b, c.qos);
   dds::topics::describe(b, c.topics);
 }
@@ -56,6 +61,41 @@ void write_atomically(const fs::path& p, const std::string& text) {
   fs::rename(tmp, p);
 }
 
+// recording.mcap: the pure writer plus the file it fills. Chunks are closed at every flush
+// and only whole chunks reach the file, so a SIGKILL loses at most one flush period and the
+// file stays readable up to its last complete chunk.
+class McapFile {
+ public:
+  explicit McapFile(const fs::path& p) : w_("", std::string("cohelm recorder ") + COHELM_VERSION) {
+    f_ = std::fopen(p.c_str(), "wb");
+    if (f_ == nullptr) throw std::runtime_error("cannot write " + p.string());
+  }
+  ~McapFile() {
+    if (f_ != nullptr) std::fclose(f_);
+  }
+  McapFile(const McapFile&) = delete;
+  McapFile& operator=(const McapFile&) = delete;
+  mcap::Writer& writer() { return w_; }
+  /// Closes the open chunk and writes everything pending; finish also writes the summary.
+  void flush(bool sync, bool finish) {
+    if (finish)
+      w_.finish();
+    else
+      w_.close_chunk();
+    std::string& out = w_.pending();
+    if (!out.empty() && std::fwrite(out.data(), 1, out.size(), f_) != out.size()) ++errors_;
+    out.clear();
+    if (std::fflush(f_) != 0) ++errors_;
+    if (sync) fdatasync(fileno(f_));
+  }
+  uint64_t errors() const { return errors_; }
+
+ private:
+  mcap::Writer w_;
+  FILE* f_{nullptr};
+  uint64_t errors_{0};
+};
+
 class LogBase {
  public:
   virtual ~LogBase() = default;
@@ -72,11 +112,20 @@ template <class T>
 class TopicLog final : public LogBase {
  public:
   TopicLog(const dds::Participant& pp, const std::string& topic, dds::Profile prof, const Config& cfg,
-           const fs::path& dir)
+           const fs::path& dir, McapFile* mcap)
       : reader_(pp, topic, prof, cfg.qos, true, kReaderDepth),
         topic_(topic),
         dir_(dir),
-        every_n_(cfg.camera_every_n) {
+        every_n_(cfg.camera_every_n),
+        mcap_(mcap) {
+    if (mcap_ != nullptr) {
+      // Schema: the IDL text of the type's file (from the IDL at build time); messages: the
+      // serialized samples as received, encapsulation header included.
+      auto& w = mcap_->writer();
+      const uint16_t schema = w.add_schema(std::string(msgs::Reflect<T>::type_name), "omgidl",
+                                           std::string(msgs::Reflect<T>::idl));
+      channel_ = w.add_channel(schema, topic, "cdr", {{"qos_profile", std::string(dds::profile_name(prof))}});
+    }
     file_ = std::fopen((dir / csv_name(topic)).c_str(), "w");
     if (file_ == nullptr) throw std::runtime_error("cannot write " + (dir / csv_name(topic)).string());
     header_ = dds::csv::header<T>();
@@ -94,7 +143,32 @@ class TopicLog final : public LogBase {
   }
   dds_entity_t condition() const override { return reader_.data_condition(); }
   void drain() override {
-    reader_.take_each([&](const T& s, const dds_sample_info_t&) { write(s); });
+    // Serialized samples (Cyclone's serdata), so that MCAP gets the bytes that came off the
+    // wire; the CSV row comes from the same sample deserialized.
+    constexpr uint32_t kBatch = 16;
+    for (;;) {
+      ddsi_serdata* sd[kBatch] = {};
+      dds_sample_info_t si[kBatch];
+      const dds_return_t n = dds_takecdr(reader_.handle(), sd, kBatch, si, DDS_ANY_STATE);
+      if (n <= 0) {
+        if (n < 0) ++errors_;
+        break;
+      }
+      for (int i = 0; i < n; ++i) {
+        if (si[i].valid_data) {
+          const int64_t recv = dds::now_ns();
+          dds::Owned<T> v;
+          if (ddsi_serdata_to_sample(sd[i], &v.get(), nullptr, nullptr)) {
+            write(v.get(), recv);
+            if (mcap_ != nullptr) to_mcap(*sd[i], v.get(), recv);
+          } else {
+            ++errors_;
+          }
+        }
+        ddsi_serdata_unref(sd[i]);
+      }
+      if (static_cast<uint32_t>(n) < kBatch) break;
+    }
   }
   void flush(bool sync) override {
     std::fflush(file_);
@@ -106,8 +180,16 @@ class TopicLog final : public LogBase {
   nlohmann::ordered_json last_json() const override { return last_; }
 
  private:
-  void write(const T& s) {
-    const int64_t recv = dds::now_ns();
+  void to_mcap(const ddsi_serdata& sd, const T& s, int64_t recv) {
+    const uint32_t size = ddsi_serdata_size(&sd);
+    bytes_.resize(size);
+    ddsi_serdata_to_ser(&sd, 0, size, bytes_.data());
+    mcap_->writer().add_message(channel_, ++mcap_seq_, static_cast<uint64_t>(recv),
+                                static_cast<uint64_t>(std::max<int64_t>(s.stamp_ns, 0)), bytes_.data(),
+                                bytes_.size());
+  }
+
+  void write(const T& s, int64_t recv) {
     std::vector<std::string> cells;
     if constexpr (std::is_same_v<T, Cam>) {
       // Frames go to their own files; the row keeps the metadata and the file name.
@@ -145,6 +227,10 @@ class TopicLog final : public LogBase {
   std::string topic_;
   fs::path dir_;
   int every_n_;
+  McapFile* mcap_;
+  uint16_t channel_{0};
+  uint32_t mcap_seq_{0};
+  std::vector<unsigned char> bytes_;
   FILE* file_{nullptr};
   std::vector<std::string> header_;
   std::size_t data_col_{0};
@@ -155,12 +241,12 @@ class TopicLog final : public LogBase {
 
 template <class T>
 std::unique_ptr<LogBase> make_log(const dds::Participant& pp, const std::string& topic, dds::Profile prof,
-                                  const Config& cfg, const fs::path& dir) {
-  return std::make_unique<TopicLog<T>>(pp, topic, prof, cfg, dir);
+                                  const Config& cfg, const fs::path& dir, McapFile* mcap) {
+  return std::make_unique<TopicLog<T>>(pp, topic, prof, cfg, dir, mcap);
 }
 
 using LogFactory = std::unique_ptr<LogBase> (*)(const dds::Participant&, const std::string&, dds::Profile,
-                                                const Config&, const fs::path&);
+                                                const Config&, const fs::path&, McapFile*);
 
 LogFactory log_factory(std::string_view type_name) {
 #define COHELM_LOG_FACTORY(T) \
@@ -190,7 +276,8 @@ nlohmann::ordered_json base_meta(const Config& cfg, const Options& o) {
     configs[kv.substr(0, eq)] = {{"path", p.string()}, {"yaml", read_text(p)}};
   }
   m["configs"] = configs;
-  m["recorder"] = {{"flush_period_s", cfg.flush_period_s}, {"camera_every_n", cfg.camera_every_n}};
+  m["recorder"] = {
+      {"flush_period_s", cfg.flush_period_s}, {"camera_every_n", cfg.camera_every_n}, {"mcap", cfg.mcap}};
   return m;
 }
 
@@ -201,6 +288,8 @@ int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
                                      : fs::path(o.out);
   fs::create_directories(dir);
   nlohmann::ordered_json meta = base_meta(cfg, o);
+  std::unique_ptr<McapFile> mcap;
+  if (cfg.mcap) mcap = std::make_unique<McapFile>(dir / kMcapName);
   std::vector<std::unique_ptr<LogBase>> logs;
   std::size_t n = 0;
   const dds::topics::Info* all = dds::topics::all(n);
@@ -210,10 +299,11 @@ int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
     const std::string topic = dds::topics::configured(cfg.topics, all[i].name);
     LogFactory f = log_factory(all[i].type_name);
     if (f == nullptr) throw std::logic_error("no reflected type for " + std::string(all[i].type_name));
-    logs.push_back(f(ctx.participant(), topic, all[i].profile, cfg, dir));
+    logs.push_back(f(ctx.participant(), topic, all[i].profile, cfg, dir, mcap.get()));
     ws.attach(logs.back()->condition(), static_cast<dds_attach_t>(i + 1));
   }
   write_atomically(dir / "meta.json", meta.dump(2));
+  if (mcap) mcap->flush(false, false);  // header, schemas and channels on disk at once
   ctx.log().info("recording {} topics into {}", logs.size(), dir.string());
   ctx.ready();
 
@@ -225,12 +315,14 @@ int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
     for (auto& l : logs) l->drain();
     if (flush.due(runtime::mono_s())) {
       for (auto& l : logs) l->flush(cfg.fsync);
+      if (mcap) mcap->flush(cfg.fsync, false);
     }
   }
   for (auto& l : logs) {
     l->drain();
     l->flush(true);
   }
+  if (mcap) mcap->flush(true, true);
   nlohmann::ordered_json counts = nlohmann::ordered_json::object();
   uint64_t errors = 0;
   for (auto& l : logs) {

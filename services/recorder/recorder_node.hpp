@@ -17,6 +17,7 @@ struct Config {
   double flush_period_s{0.5};                 ///< [0.05, 1] s
   bool fsync{false};                          ///< also fdatasync on every flush (survives power loss)
   int camera_every_n{1};                      ///< [0, 1000]; 0 records no frames
+  bool mcap{true};                            ///< also write recording.mcap (see README)
   dds::QosConfig qos;
   dds::topics::Names topics;
 };

@@ -1,6 +1,6 @@
 cohelm_test(unit_geometry SOURCES geometry_test.cpp LIBS cohelm_geometry)
 cohelm_test(unit_stickmap SOURCES stickmap_test.cpp LIBS cohelm_stickmap)
-foreach(area config control vehicle_io_sim scenario render vision haptic_console trial analysis deploy)
+foreach(area config control vehicle_io_sim scenario render vision haptic_console trial recorder analysis deploy)
   add_subdirectory(${area})
 endforeach()
 

@@ -2,12 +2,16 @@
 //   <dir>/meta.json                 scenario, configs, seed, version, per-topic counts
 //   <dir>/<topic with / as _>.csv   one row per sample: recv_ns, then every field
 //   <dir>/camera_image/<seq>.jpg    frame bytes (the csv's data cell holds the file name)
+//   <dir>/recording.mcap            every sample as received (CDR), schemas = the IDL
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 namespace cohelm::recorder {
+
+/// The MCAP file of a recording (beside the CSVs), see mcap_writer.hpp.
+inline constexpr const char* kMcapName = "recording.mcap";
 
 /// "camera/image" -> "camera_image.csv".
 std::string csv_name(const std::string& topic);
