@@ -25,6 +25,8 @@ void describe(config::Binder& b, QosConfig& q) {
         "liveliness lease of the command profile: a killed writer is declared not alive after it");
   b.num("dds.reliable_max_blocking_s", q.reliable_max_blocking_s, 0.001, 1.0, "s",
         "longest a reliable write may block on a full history");
+  b.flag("dds.ros2_names", q.ros2_names,
+         "also publish every topic as rt/cohelm/<name> with type cohelm::msg::dds_::<Type>_ (ROS 2 names)");
 }
 
 dds_duration_t to_duration(double seconds) {

@@ -24,9 +24,11 @@ struct QosConfig {
   double command_deadline_s{0.1};        ///< default 0.1, range [0.005, 10], s
   double command_lease_s{0.5};           ///< default 0.5, range [0.05, 30], s
   double reliable_max_blocking_s{0.05};  ///< write() blocking limit for reliable writers, [0.001, 1], s
+  bool ros2_names{false};                ///< writers also publish as rt/cohelm/<name>, ROS 2 type names
 };
 
-/// Binds QosConfig to the keys dds.command_deadline_s, dds.command_lease_s, dds.reliable_max_blocking_s.
+/// Binds QosConfig to the keys dds.command_deadline_s, dds.command_lease_s, dds.reliable_max_blocking_s,
+/// dds.ros2_names.
 void describe(config::Binder& b, QosConfig& q);
 
 /// Owner of a dds_qos_t.

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -50,14 +51,19 @@ class Owned {
   T v_;
 };
 
+/// The DDS topic a ROS 2 node (rmw_cyclonedds) sees as /cohelm/<name>.
+inline std::string ros2_topic_name(const std::string& name) { return "rt/cohelm/" + name; }
+
 template <class T>
 class Topic {
  public:
-  Topic(const Participant& pp, const std::string& name)
-      : name_(name),
-        e_(check(
-            dds_create_topic(pp.handle(), msgs::Reflect<T>::descriptor(), name.c_str(), nullptr, nullptr),
-            "dds_create_topic")) {}
+  /// ros2: the topic ros2_topic_name(name) with T's ROS 2 type name (same C layout).
+  Topic(const Participant& pp, const std::string& name, bool ros2 = false)
+      : name_(ros2 ? ros2_topic_name(name) : name),
+        e_(check(dds_create_topic(pp.handle(),
+                                  ros2 ? msgs::Reflect<T>::ros2_descriptor() : msgs::Reflect<T>::descriptor(),
+                                  name_.c_str(), nullptr, nullptr),
+                 "dds_create_topic")) {}
   dds_entity_t handle() const { return e_.handle(); }
   const std::string& name() const { return name_; }
 
@@ -77,11 +83,17 @@ struct WriterEvents {
 template <class T>
 class Writer {
  public:
+  /// With cfg.ros2_names every sample is also written on ros2_topic_name(topic), ROS 2 type.
   Writer(const Participant& pp, const std::string& topic, Profile profile, const QosConfig& cfg)
       : topic_(pp, topic) {
     Qos q = make_qos(profile, cfg);
     e_ =
         Entity(check(dds_create_writer(pp.handle(), topic_.handle(), q.get(), nullptr), "dds_create_writer"));
+    if (cfg.ros2_names) {
+      ros2_topic_ = std::make_unique<Topic<T>>(pp, topic, true);
+      ros2_ = Entity(check(dds_create_writer(pp.handle(), ros2_topic_->handle(), q.get(), nullptr),
+                           "dds_create_writer"));
+    }
     check(
         dds_set_status_mask(e_.handle(), DDS_PUBLICATION_MATCHED_STATUS | DDS_OFFERED_DEADLINE_MISSED_STATUS |
                                              DDS_LIVELINESS_LOST_STATUS),
@@ -90,7 +102,8 @@ class Writer {
 
   /// Publishes one sample; false (and the error counted, last rc kept) on failure. Never throws.
   bool write(const T& sample) {
-    const dds_return_t rc = dds_write(e_.handle(), &sample);
+    dds_return_t rc = dds_write(e_.handle(), &sample);
+    if (rc >= 0 && ros2_topic_) rc = dds_write(ros2_.handle(), &sample);
     if (rc < 0) {
       ++errors_;
       last_rc_ = rc;
@@ -130,6 +143,8 @@ class Writer {
  private:
   Topic<T> topic_;
   Entity e_;
+  std::unique_ptr<Topic<T>> ros2_topic_;  // only with ros2_names
+  Entity ros2_;
   uint64_t errors_{0};
   dds_return_t last_rc_{0};
 };

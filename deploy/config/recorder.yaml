@@ -10,6 +10,7 @@ dds:
   command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it
   command_lease_s: 0.5  # [0.05, 30] s; liveliness lease of the command profile: a killed writer is declared not alive after it
   reliable_max_blocking_s: 0.05  # [0.001, 1] s; longest a reliable write may block on a full history
+  ros2_names: false  # true or false; also publish every topic as rt/cohelm/<name> with type cohelm::msg::dds_::<Type>_ (ROS 2 names)
 topics:
   camera_image: "camera/image"  # any text; DDS topic name
   vehicle_state: "vehicle/state"  # any text; DDS topic name

@@ -18,5 +18,8 @@ int main(int argc, char** argv) {
         app.add_option("--rate-factor", o.rate_factor, "replay speed, 1 = as recorded")
             ->check(CLI::Range(0.01, 100.0));
         app.add_option("--topics", o.replay_topics, "replay only these topics")->delimiter(',');
+        app.add_option("--source", o.source,
+                       "replay from recording.mcap or the CSVs (auto: MCAP when present)")
+            ->check(CLI::IsMember({"auto", "mcap", "csv"}));
       });
 }

@@ -1,5 +1,7 @@
 #include "services/recorder/recorder_node.hpp"
 
+#include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,12 +12,14 @@
 #include <sstream>
 #include <thread>
 
+#include <dds/ddsi/ddsi_cdrstream.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
 #include "common/dds/csv.hpp"
 #include "common/dds/json.hpp"
 #include "common/dds/typed.hpp"
 #include "services/recorder/core/layout.hpp"
+#include "services/recorder/core/mcap_reader.hpp"
 #include "services/recorder/core/mcap_writer.hpp"
 
 #ifndef COHELM_VERSION
@@ -61,6 +65,21 @@ void write_atomically(const fs::path& p, const std::string& text) {
   fs::rename(tmp, p);
 }
 
+// CPU time of this thread, for the per-format cost in meta.json (same run, same samples).
+int64_t thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Where the recorder's CPU goes: taking and deserializing samples, the CSV+JPEG files, MCAP.
+struct CpuUse {
+  int64_t take_ns{0};
+  int64_t csv_ns{0};
+  int64_t mcap_ns{0};
+  uint64_t csv_bytes{0};  // CSV rows and frame files written
+};
+
 // recording.mcap: the pure writer plus the file it fills. Chunks are closed at every flush
 // and only whole chunks reach the file, so a SIGKILL loses at most one flush period and the
 // file stays readable up to its last complete chunk.
@@ -84,13 +103,16 @@ class McapFile {
       w_.close_chunk();
     std::string& out = w_.pending();
     if (!out.empty() && std::fwrite(out.data(), 1, out.size(), f_) != out.size()) ++errors_;
+    bytes_ += out.size();
     out.clear();
     if (std::fflush(f_) != 0) ++errors_;
     if (sync) fdatasync(fileno(f_));
   }
   uint64_t errors() const { return errors_; }
+  uint64_t bytes() const { return bytes_; }
 
  private:
+  uint64_t bytes_{0};
   mcap::Writer w_;
   FILE* f_{nullptr};
   uint64_t errors_{0};
@@ -112,8 +134,9 @@ template <class T>
 class TopicLog final : public LogBase {
  public:
   TopicLog(const dds::Participant& pp, const std::string& topic, dds::Profile prof, const Config& cfg,
-           const fs::path& dir, McapFile* mcap)
-      : reader_(pp, topic, prof, cfg.qos, true, kReaderDepth),
+           const fs::path& dir, McapFile* mcap, CpuUse* cpu)
+      : cpu_(cpu),
+        reader_(pp, topic, prof, cfg.qos, true, kReaderDepth),
         topic_(topic),
         dir_(dir),
         every_n_(cfg.camera_every_n),
@@ -159,8 +182,12 @@ class TopicLog final : public LogBase {
           const int64_t recv = dds::now_ns();
           dds::Owned<T> v;
           if (ddsi_serdata_to_sample(sd[i], &v.get(), nullptr, nullptr)) {
+            const int64_t t1 = thread_cpu_ns();
             write(v.get(), recv);
+            const int64_t t2 = thread_cpu_ns();
             if (mcap_ != nullptr) to_mcap(*sd[i], v.get(), recv);
+            cpu_->csv_ns += t2 - t1;
+            cpu_->mcap_ns += thread_cpu_ns() - t2;
           } else {
             ++errors_;
           }
@@ -171,7 +198,9 @@ class TopicLog final : public LogBase {
     }
   }
   void flush(bool sync) override {
+    const int64_t t0 = thread_cpu_ns();
     std::fflush(file_);
+    cpu_->csv_ns += thread_cpu_ns() - t0;
     if (sync) fdatasync(fileno(file_));
   }
   uint64_t count() const override { return count_; }
@@ -198,6 +227,7 @@ class TopicLog final : public LogBase {
         name = frame_name(s.seq, s.encoding == cohelm_camera_ENCODING_JPEG);
         if (FILE* f = std::fopen((dir_ / name).c_str(), "wb")) {
           if (std::fwrite(s.data._buffer, 1, s.data._length, f) != s.data._length) ++errors_;
+          cpu_->csv_bytes += s.data._length;
           std::fclose(f);
         } else {
           ++errors_;
@@ -220,9 +250,11 @@ class TopicLog final : public LogBase {
     }
     line += '\n';
     if (std::fputs(line.c_str(), file_) < 0) ++errors_;
+    cpu_->csv_bytes += line.size();
     ++count_;
   }
 
+  CpuUse* cpu_;
   dds::Reader<T> reader_;
   std::string topic_;
   fs::path dir_;
@@ -239,20 +271,15 @@ class TopicLog final : public LogBase {
   nlohmann::ordered_json last_;
 };
 
-template <class T>
-std::unique_ptr<LogBase> make_log(const dds::Participant& pp, const std::string& topic, dds::Profile prof,
-                                  const Config& cfg, const fs::path& dir, McapFile* mcap) {
-  return std::make_unique<TopicLog<T>>(pp, topic, prof, cfg, dir, mcap);
-}
-
-using LogFactory = std::unique_ptr<LogBase> (*)(const dds::Participant&, const std::string&, dds::Profile,
-                                                const Config&, const fs::path&, McapFile*);
-
-LogFactory log_factory(std::string_view type_name) {
-#define COHELM_LOG_FACTORY(T) \
-  if (msgs::Reflect<T>::type_name == type_name) return &make_log<T>;
-  COHELM_FOR_EACH_TOPIC_TYPE(COHELM_LOG_FACTORY)
-#undef COHELM_LOG_FACTORY
+// The factory of Impl<T> for the topic type T named type_name (nullptr if none): one switch
+// over every topic type for the logs and both kinds of replay stream.
+template <class Base, template <class> class Impl, class... Args>
+auto typed_factory(std::string_view type_name) -> std::unique_ptr<Base> (*)(Args...) {
+#define COHELM_TYPED_FACTORY(T)                 \
+  if (msgs::Reflect<T>::type_name == type_name) \
+    return [](Args... a) -> std::unique_ptr<Base> { return std::make_unique<Impl<T>>(a...); };
+  COHELM_FOR_EACH_TOPIC_TYPE(COHELM_TYPED_FACTORY)
+#undef COHELM_TYPED_FACTORY
   return nullptr;
 }
 
@@ -288,6 +315,7 @@ int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
                                      : fs::path(o.out);
   fs::create_directories(dir);
   nlohmann::ordered_json meta = base_meta(cfg, o);
+  CpuUse cpu;
   std::unique_ptr<McapFile> mcap;
   if (cfg.mcap) mcap = std::make_unique<McapFile>(dir / kMcapName);
   std::vector<std::unique_ptr<LogBase>> logs;
@@ -297,9 +325,10 @@ int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
   ws.attach(ctx.stop_condition(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::string topic = dds::topics::configured(cfg.topics, all[i].name);
-    LogFactory f = log_factory(all[i].type_name);
+    auto f = typed_factory<LogBase, TopicLog, const dds::Participant&, const std::string&, dds::Profile,
+                           const Config&, const fs::path&, McapFile*, CpuUse*>(all[i].type_name);
     if (f == nullptr) throw std::logic_error("no reflected type for " + std::string(all[i].type_name));
-    logs.push_back(f(ctx.participant(), topic, all[i].profile, cfg, dir, mcap.get()));
+    logs.push_back(f(ctx.participant(), topic, all[i].profile, cfg, dir, mcap.get(), &cpu));
     ws.attach(logs.back()->condition(), static_cast<dds_attach_t>(i + 1));
   }
   write_atomically(dir / "meta.json", meta.dump(2));
@@ -315,7 +344,9 @@ int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
     for (auto& l : logs) l->drain();
     if (flush.due(runtime::mono_s())) {
       for (auto& l : logs) l->flush(cfg.fsync);
+      const int64_t t0 = thread_cpu_ns();
       if (mcap) mcap->flush(cfg.fsync, false);
+      cpu.mcap_ns += thread_cpu_ns() - t0;
     }
   }
   for (auto& l : logs) {
@@ -374,9 +405,66 @@ struct StampShift {
   }
 };
 
+// A recorded CDR sample (encapsulation header first) back into a T, with Cyclone's own
+// stream code: dds_stream_normalize_data checks every length against the buffer (so a
+// corrupt recording is refused, never read out of bounds) and byte-swaps when needed.
+template <class T>
+bool decode_cdr(const std::string& data, dds::Owned<T>& out) {
+  if (data.size() < 4 || data[0] != 0) return false;
+  const auto id = static_cast<unsigned char>(data[1]);
+  uint32_t xcdr = 0;
+  bool big_endian = false;
+  switch (id) {
+    case 0x00:
+      xcdr = 1, big_endian = true;
+      break;  // CDR_BE
+    case 0x01:
+      xcdr = 1;
+      break;  // CDR_LE
+    case 0x06:
+    case 0x08:
+    case 0x0a:
+      xcdr = 2, big_endian = true;
+      break;  // (D_/PL_)CDR2_BE
+    case 0x07:
+    case 0x09:
+    case 0x0b:
+      xcdr = 2;
+      break;  // (D_/PL_)CDR2_LE
+    default:
+      return false;
+  }
+  std::vector<char> buf(data.begin() + 4, data.end());
+  const uint32_t* ops = msgs::Reflect<T>::descriptor()->m_ops;
+  uint32_t off = 0;
+  const bool bswap = big_endian != (DDSRT_ENDIAN == DDSRT_BIG_ENDIAN);
+  if (dds_stream_normalize_data(buf.data(), &off, static_cast<uint32_t>(buf.size()), bswap, xcdr, ops) ==
+      nullptr)
+    return false;
+  dds_istream_t is;
+  dds_istream_init(&is, static_cast<uint32_t>(buf.size()), buf.data(), xcdr);
+  dds_stream_read(&is, reinterpret_cast<char*>(&out.get()), ops);
+  dds_istream_fini(&is);
+  return true;
+}
+
 template <class T>
 class Stream final : public StreamBase {
  public:
+  /// From recording.mcap: the messages of one channel (already selected by topic).
+  Stream(const dds::Participant& pp, const std::string& topic, dds::Profile prof, const Config& cfg,
+         const std::vector<const mcap::ReadMessage*>& msgs)
+      : topic_(topic), writer_(pp, topic, prof, cfg.qos) {
+    for (const mcap::ReadMessage* m : msgs) {
+      Sample s;
+      s.recv_ns = static_cast<int64_t>(m->log_time_ns);
+      if (!decode_cdr(m->data, s.value))
+        throw std::runtime_error(topic + ": message " + std::to_string(m->sequence) +
+                                 " is not valid CDR of " + std::string(msgs::Reflect<T>::type_name));
+      samples_.push_back(std::move(s));
+    }
+  }
+
   Stream(const dds::Participant& pp, const std::string& topic, dds::Profile prof, const Config& cfg,
          const fs::path& csv_path, const fs::path& dir)
       : topic_(topic), writer_(pp, topic, prof, cfg.qos) {
@@ -444,24 +532,6 @@ class Stream final : public StreamBase {
   std::vector<Sample> samples_;
 };
 
-template <class T>
-std::unique_ptr<StreamBase> make_stream(const dds::Participant& pp, const std::string& topic,
-                                        dds::Profile prof, const Config& cfg, const fs::path& csv,
-                                        const fs::path& dir) {
-  return std::make_unique<Stream<T>>(pp, topic, prof, cfg, csv, dir);
-}
-
-using StreamFactory = std::unique_ptr<StreamBase> (*)(const dds::Participant&, const std::string&,
-                                                      dds::Profile, const Config&, const fs::path&,
-                                                      const fs::path&);
-StreamFactory stream_factory(std::string_view type_name) {
-#define COHELM_STREAM_FACTORY(T) \
-  if (msgs::Reflect<T>::type_name == type_name) return &make_stream<T>;
-  COHELM_FOR_EACH_TOPIC_TYPE(COHELM_STREAM_FACTORY)
-#undef COHELM_STREAM_FACTORY
-  return nullptr;
-}
-
 }  // namespace
 
 int run_replay(runtime::Context& ctx, const Config& cfg, const Options& o) {
@@ -470,16 +540,50 @@ int run_replay(runtime::Context& ctx, const Config& cfg, const Options& o) {
   std::vector<std::unique_ptr<StreamBase>> streams;
   std::size_t n = 0;
   const dds::topics::Info* all = dds::topics::all(n);
+  // recording.mcap when there is one (the samples exactly as received), unless --source csv.
+  const bool use_mcap = o.source == "mcap" || (o.source == "auto" && fs::exists(dir / kMcapName));
+  mcap::ReadResult rec;
+  if (use_mcap) {
+    std::ifstream f(dir / kMcapName, std::ios::binary);
+    std::error_code ec;
+    const auto size = fs::file_size(dir / kMcapName, ec);
+    if (!f || ec) throw config::ConfigError("--replay " + o.replay + ": no readable " + kMcapName);
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    f.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    rec = mcap::read(bytes);
+    if (!rec.complete)
+      ctx.log().warn("{}: incomplete ({}); replaying what it holds", kMcapName,
+                     rec.error.empty() ? "no footer" : rec.error);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const std::string topic = dds::topics::configured(cfg.topics, all[i].name);
     if (!o.replay_topics.empty() &&
         std::find(o.replay_topics.begin(), o.replay_topics.end(), topic) == o.replay_topics.end())
       continue;
-    const fs::path csv = dir / csv_name(topic);
-    if (!fs::exists(csv)) continue;
-    streams.push_back(
-        stream_factory(all[i].type_name)(ctx.participant(), topic, all[i].profile, cfg, csv, dir));
-    ctx.log().info("replay {}: {} samples", topic, streams.back()->size());
+    if (use_mcap) {
+      std::vector<const mcap::ReadMessage*> msgs;
+      for (const auto& [id, ch] : rec.channels) {
+        if (ch.topic != topic) continue;
+        if (ch.schema_name != all[i].type_name || ch.message_encoding != "cdr")
+          throw std::runtime_error(topic + ": recorded as " + ch.schema_name + "/" + ch.message_encoding +
+                                   ", expected " + std::string(all[i].type_name) + "/cdr");
+        for (const auto& m : rec.messages)
+          if (m.channel_id == id) msgs.push_back(&m);
+      }
+      if (msgs.empty()) continue;
+      streams.push_back(
+          typed_factory<StreamBase, Stream, const dds::Participant&, const std::string&, dds::Profile,
+                        const Config&, const std::vector<const mcap::ReadMessage*>&>(all[i].type_name)(
+              ctx.participant(), topic, all[i].profile, cfg, msgs));
+    } else {
+      const fs::path csv = dir / csv_name(topic);
+      if (!fs::exists(csv)) continue;
+      streams.push_back(typed_factory<StreamBase, Stream, const dds::Participant&, const std::string&,
+                                      dds::Profile, const Config&, const fs::path&, const fs::path&>(
+          all[i].type_name)(ctx.participant(), topic, all[i].profile, cfg, csv, dir));
+    }
+    ctx.log().info("replay {} from {}: {} samples", topic, use_mcap ? kMcapName : "csv",
+                   streams.back()->size());
   }
   if (streams.empty()) throw config::ConfigError("--replay " + o.replay + ": no recorded topic to replay");
   std::vector<Event> events;

@@ -31,6 +31,7 @@ struct Options {
   std::string replay;                      ///< --replay DIR: publish a recording instead
   double rate_factor{1.0};                 ///< replay speed
   std::vector<std::string> replay_topics;  ///< only these topics (default: all recorded)
+  std::string source{"auto"};              ///< replay from "mcap", "csv", or "auto" (mcap when present)
 };
 
 int run_record(runtime::Context& ctx, const Config& cfg, const Options& o);

@@ -18,6 +18,8 @@ if [ -x "$BUILD/bin/bench_vision" ]; then
   section "vision: ms per frame beside raw apriltag and bare JPEG decode"
   "$BUILD/bin/bench_vision"
 fi
+section "recorder: MCAP vs CSV+JPEG for the demo (disk rate, CPU), same run"
+"$ROOT/tests/bench/recorder/run.sh"
 if [ -x "$ROOT/tests/bench/haptic/run.sh" ]; then
   section "haptic: 1 kHz loop period jitter while the system runs"
   "$ROOT/tests/bench/haptic/run.sh" "$BUILD/bin"

@@ -81,25 +81,30 @@ TEST(Recorder, RecordsAndReplaysFieldForField) {
   EXPECT_EQ(m["samples"]["vision/path"], 20);
 
   dds::Participant pp(dds::resolve_domain(std::nullopt));
-  dds::Reader<cohelm_perception_PathObservation> r(pp, "vision/path", dds::Profile::Command, {}, true);
-  Process rep("replay", {bin("recorder"), "--replay", dir.string(), "--rate-factor", "2"});
-  int got = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  while (got < 20 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
-    if (!r.wait(std::chrono::milliseconds(100))) continue;
-    r.take_each([&](const cohelm_perception_PathObservation& s, const dds_sample_info_t&) {
-      ++got;
-      EXPECT_TRUE(s.valid);
-      EXPECT_DOUBLE_EQ(s.e2_m, 0.125);
-      EXPECT_DOUBLE_EQ(s.e3_rad, -0.25);
-      EXPECT_DOUBLE_EQ(s.rho_1_m, -1.5);
-      ASSERT_EQ(s.tag_ids._length, 2u);
-      EXPECT_EQ(s.tag_ids._buffer[1], 7);
-      // Replayed stamps are shifted to now (within a second), not the recording's time.
-      EXPECT_LT(std::abs(static_cast<double>(dds::now_ns() - s.stamp_ns)) * 1e-9, 1.0);
-    });
+  // From recording.mcap (the samples as received) and from the CSVs: the same samples.
+  for (const char* source : {"mcap", "csv"}) {
+    SCOPED_TRACE(source);
+    dds::Reader<cohelm_perception_PathObservation> r(pp, "vision/path", dds::Profile::Command, {}, true);
+    Process rep("replay",
+                {bin("recorder"), "--replay", dir.string(), "--rate-factor", "2", "--source", source});
+    int got = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (got < 20 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
+      if (!r.wait(std::chrono::milliseconds(100))) continue;
+      r.take_each([&](const cohelm_perception_PathObservation& s, const dds_sample_info_t&) {
+        ++got;
+        EXPECT_TRUE(s.valid);
+        EXPECT_DOUBLE_EQ(s.e2_m, 0.125);
+        EXPECT_DOUBLE_EQ(s.e3_rad, -0.25);
+        EXPECT_DOUBLE_EQ(s.rho_1_m, -1.5);
+        ASSERT_EQ(s.tag_ids._length, 2u);
+        EXPECT_EQ(s.tag_ids._buffer[1], 7);
+        // Replayed stamps are shifted to now (within a second), not the recording's time.
+        EXPECT_LT(std::abs(static_cast<double>(dds::now_ns() - s.stamp_ns)) * 1e-9, 1.0);
+      });
+    }
+    EXPECT_EQ(got, 20);
+    EXPECT_EQ(rep.wait_exit(std::chrono::seconds(20)).value_or(-1), 0);
   }
-  EXPECT_EQ(got, 20);
-  EXPECT_EQ(rep.wait_exit(std::chrono::seconds(20)).value_or(-1), 0);
   fs::remove_all(dir);
 }
