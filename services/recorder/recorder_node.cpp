@@ -363,6 +363,24 @@ int run_record(runtime::Context& ctx, const Config& cfg, const Options& o) {
         !l->last_json().is_null())
       meta["scenario"] = l->last_json();
   }
+  if (mcap) {
+    errors += mcap->errors();
+    meta["mcap"] = {{"file", kMcapName},
+                    {"messages", mcap->writer().message_count()},
+                    {"chunks", mcap->writer().chunk_count()},
+                    {"bytes", mcap->bytes()}};
+  }
+  // Thread CPU of the recording loop by part (the DDS receive threads are not in it; the rest
+  // of the loop is taking and deserializing samples), and of the whole process.
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const double process_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                           static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+  meta["cost"] = {{"process_cpu_s", process_s},
+                  {"loop_cpu_s", static_cast<double>(thread_cpu_ns()) * 1e-9},
+                  {"csv_jpeg_cpu_s", static_cast<double>(cpu.csv_ns) * 1e-9},
+                  {"mcap_cpu_s", static_cast<double>(cpu.mcap_ns) * 1e-9},
+                  {"csv_jpeg_bytes", cpu.csv_bytes}};
   meta["stopped_unix_ns"] = dds::now_ns();
   meta["samples"] = counts;
   meta["write_errors"] = errors;
