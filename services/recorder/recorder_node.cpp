@@ -602,6 +602,8 @@ int run_replay(runtime::Context& ctx, const Config& cfg, const Options& o) {
     }
     ctx.log().info("replay {} from {}: {} samples", topic, use_mcap ? kMcapName : "csv",
                    streams.back()->size());
+    // No writer for a topic without samples: fewer endpoints to discover before the first one.
+    if (streams.back()->size() == 0) streams.pop_back();
   }
   if (streams.empty()) throw config::ConfigError("--replay " + o.replay + ": no recorded topic to replay");
   std::vector<Event> events;

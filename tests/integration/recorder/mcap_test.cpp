@@ -133,6 +133,15 @@ std::pair<int, nlohmann::json> check(const fs::path& mcap, const fs::path& expec
   return {rc, counts};
 }
 
+// The analysis' own reader (tools/analysis/cohelm_analysis/mcap.py), field for field.
+int check_python(const fs::path& mcap, const fs::path& expected) {
+  return cohelm::testing::run(
+             "analysis_mcap",
+             {"/usr/bin/python3", "-m", "cohelm_analysis.mcap", mcap.string(), "--check", expected.string()},
+             std::chrono::seconds(120), {"PYTHONPATH=" + env("COHELM_SOURCE_DIR") + "/tools/analysis"})
+      .first;
+}
+
 }  // namespace
 
 TEST(RecorderMcap, EveryTopicFieldForFieldByIndependentReaders) {
@@ -175,6 +184,8 @@ TEST(RecorderMcap, EveryTopicFieldForFieldByIndependentReaders) {
   auto [rc, counts] = check(dir / "recording.mcap", exp, false);
   EXPECT_EQ(rc, 0);
   for (auto& [topic, list] : sent) EXPECT_EQ(counts.value(topic, 0), list.size()) << topic;
+  // Python's reader decodes PathMap's sequences too (it reads XCDR2's sequence DHEADER).
+  EXPECT_EQ(check_python(dir / "recording.mcap", exp), 0);
   if (!HasFailure()) fs::remove_all(dir);
 }
 
