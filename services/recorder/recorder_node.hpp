@@ -17,6 +17,7 @@ struct Config {
   double flush_period_s{0.5};                 ///< [0.05, 1] s
   bool fsync{false};                          ///< also fdatasync on every flush (survives power loss)
   int camera_every_n{1};                      ///< [0, 1000]; 0 records no frames
+  bool mcap{true};                            ///< also write recording.mcap (see README)
   dds::QosConfig qos;
   dds::topics::Names topics;
 };
@@ -30,6 +31,7 @@ struct Options {
   std::string replay;                      ///< --replay DIR: publish a recording instead
   double rate_factor{1.0};                 ///< replay speed
   std::vector<std::string> replay_topics;  ///< only these topics (default: all recorded)
+  std::string source{"auto"};              ///< replay from "mcap", "csv", or "auto" (mcap when present)
 };
 
 int run_record(runtime::Context& ctx, const Config& cfg, const Options& o);

@@ -20,6 +20,8 @@ if [ -x "$BUILD/bin/bench_vision" ]; then
 fi
 section "latency: camera to thrusters, per hop, event-driven vs periodic control, ddsperf floor"
 "$ROOT/tests/bench/latency/run.sh" "$BUILD" 20
+section "recorder: MCAP vs CSV+JPEG for the demo (disk rate, CPU), same run"
+"$ROOT/tests/bench/recorder/run.sh"
 if [ -x "$ROOT/tests/bench/haptic/run.sh" ]; then
   section "haptic: 1 kHz loop period jitter while the system runs"
   "$ROOT/tests/bench/haptic/run.sh" "$BUILD/bin"
