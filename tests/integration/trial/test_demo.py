@@ -17,20 +17,22 @@ BUILD = BIN.parent
 SCENARIO = "s_curve"
 
 # Live and lockstep run the same cores on the same participant, but live timing (DDS
-# latency, 50 Hz and 30 Hz loops that are not phase-locked, scheduling on a shared machine)
-# differs, so the trajectories are not identical. Measured: 8 runs of this demo (s_curve,
-# participant 1, seed 1) on this 2-core machine shared with 4 other builds (3 of them while
-# a mutation run compiled), against the deterministic lockstep (MC e2 0.0386 m, e3 0.1133
-# rad; CC e2 0.00603 m, e3 0.0463 rad). Ratio live / lockstep:
-#   MC e2 1.020-1.063, MC e3 1.023-1.185, CC e2 1.115-1.172, CC e3 1.049-1.098
-# (live a little worse, always: the loops that are not phase-locked add delay). The band
-# accepted: the measured range widened on each side by its own width (at least 0.05), the
-# lower end at most 1 (a live run as good as lockstep is consistent too).
+# latency, loops that are not phase-locked, scheduling on a shared machine) differs, so the
+# trajectories are not identical. Measured against the deterministic lockstep (MC e2 0.0386 m,
+# e3 0.1133 rad; CC e2 0.00603 m, e3 0.0463 rad), s_curve, participant 1, seed 1, ratio live /
+# lockstep:
+#   with control on a fixed 50 Hz clock (8 runs, machine shared with 4 other builds):
+#     MC e2 1.020-1.063, MC e3 1.023-1.185, CC e2 1.115-1.172, CC e3 1.049-1.098
+#   with event-driven control (issue 13; 5 runs: one fresh-clone CI run, 4 demos, idle machine):
+#     MC e2 1.037-1.046, MC e3 1.088-1.128, CC e2 1.038-1.090, CC e3 0.991-1.040
+# Control reacting at once to each observation brought live CC to lockstep (CC e3 is now as
+# often below 1 as above). The band accepted: the measured range (the second set) widened on
+# each side by its own width (at least 0.05), the lower end at most 1.
 MEASURED_RATIO = {
-    ("MC", "rmse_e2_m"): (1.020, 1.063),
-    ("MC", "rmse_e3_rad"): (1.023, 1.185),
-    ("CC", "rmse_e2_m"): (1.115, 1.172),
-    ("CC", "rmse_e3_rad"): (1.049, 1.098),
+    ("MC", "rmse_e2_m"): (1.037, 1.046),
+    ("MC", "rmse_e3_rad"): (1.088, 1.128),
+    ("CC", "rmse_e2_m"): (1.038, 1.090),
+    ("CC", "rmse_e3_rad"): (0.991, 1.040),
 }
 
 
@@ -41,7 +43,7 @@ def ratio_band(lo, hi):
 
 # The headline on the live path: CC below MC by the margin the lockstep test states
 # (tests/unit/trial/lockstep_test.cpp); live measured CC/MC 0.167-0.177 in e2 and
-# 0.366-0.429 in e3 (the 8 runs above).
+# 0.366-0.429 in e3 (the 8 runs above), 0.156-0.164 and 0.368-0.391 with event-driven control.
 CC_OVER_MC_MAX = {"rmse_e2_m": 0.5, "rmse_e3_rad": 0.6}
 
 
