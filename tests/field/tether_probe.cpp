@@ -1,12 +1,11 @@
 // tether_probe: what one side of the tether receives, for the field harness (tether.py).
-// Subscribes to the topics named on the command line, stamps every sample at arrival with
-// CLOCK_REALTIME (the harness runs both sides on one machine, so robot and surface share
-// the clock and receive - stamp is a one-way latency), and writes one JSON document on
-// SIGTERM/SIGINT or after --duration:
+// Subscribes to the topics named on the command line (never camera/image: see feedback),
+// stamps every sample at arrival with CLOCK_REALTIME (the harness runs both sides on one
+// machine, so robot and surface share the clock and receive - stamp is a one-way latency),
+// and writes one JSON document on SIGTERM/SIGINT or after --duration:
 //   command: latency_ms of every control/command (arrival - stamp_ns), arrival_ns, deadline
 //            misses seen by a reader with the command profile's deadline;
 //   state:   failsafe transitions [arrival_ns, failsafe, reason] of vehicle/state;
-//   camera:  arrival_ns and bytes of every camera/image, seq gaps;
 //   path:    arrival_ns of every vision/path and whether it was valid;
 //   feedback: vision's camera/feedback reports [arrival_ns, frames_received, bytes_received]
 //            (what reached vision: the probe must not subscribe to camera/image across the
@@ -54,7 +53,7 @@ int main(int argc, char** argv) {
   std::string out_path;
   app.add_option("--domain", domain, "DDS domain (default $COHELM_DOMAIN)");
   app.add_option("--duration", duration_s, "stop after this long, s")->check(CLI::Range(0.1, 3600.0));
-  app.add_option("--topics", topics, "command, state, camera, path, feedback")->delimiter(',')->required();
+  app.add_option("--topics", topics, "command, state, path, feedback")->delimiter(',')->required();
   app.add_option("--out", out_path, "JSON file (default stdout)");
   CLI11_PARSE(app, argc, argv);
 
@@ -71,14 +70,11 @@ int main(int argc, char** argv) {
     const dds::QosConfig qos{};
     std::optional<dds::Reader<cohelm_control_VelocityCommand>> cmd;
     std::optional<dds::Reader<cohelm_vehicle_VehicleState>> state;
-    std::optional<dds::Reader<cohelm_camera_CameraImage>> camera;
     std::optional<dds::Reader<cohelm_perception_PathObservation>> path;
     std::optional<dds::Reader<cohelm_camera_CameraFeedback>> feedback;
     if (want("command"))
       cmd.emplace(pp, std::string(dds::topics::kControlCommand), dds::Profile::Command, qos);
     if (want("state")) state.emplace(pp, std::string(dds::topics::kVehicleState), dds::Profile::Sensor, qos);
-    if (want("camera"))
-      camera.emplace(pp, std::string(dds::topics::kCameraImage), dds::Profile::Sensor, qos, true, 4);
     if (want("path"))
       path.emplace(pp, std::string(dds::topics::kVisionPath), dds::Profile::Command, qos, true, 8);
     if (want("feedback"))
@@ -91,10 +87,6 @@ int main(int argc, char** argv) {
     uint64_t deadline_missed = 0;
     nlohmann::json failsafe = nlohmann::json::array();
     std::optional<bool> last_failsafe;
-    std::vector<int64_t> cam_arrival;
-    std::vector<uint32_t> cam_bytes;
-    uint64_t cam_gaps = 0;
-    std::optional<uint32_t> cam_last_seq;
     std::vector<int64_t> path_arrival;
     std::vector<int> path_valid;
     nlohmann::json reports = nlohmann::json::array();
@@ -123,14 +115,6 @@ int main(int argc, char** argv) {
           }
         });
       }
-      if (camera) {
-        camera->take_each([&](const cohelm_camera_CameraImage& im, const dds_sample_info_t&) {
-          cam_arrival.push_back(dds::now_ns());
-          cam_bytes.push_back(im.data._length);
-          if (cam_last_seq && im.seq > *cam_last_seq + 1) cam_gaps += im.seq - *cam_last_seq - 1;
-          cam_last_seq = im.seq;
-        });
-      }
       if (feedback) {
         feedback->take_each([&](const cohelm_camera_CameraFeedback& f, const dds_sample_info_t&) {
           reports.push_back({dds::now_ns(), f.frames_received, f.bytes_received});
@@ -148,7 +132,6 @@ int main(int argc, char** argv) {
       j["command"] = {
           {"latency_ms", lat_ms}, {"arrival_ns", cmd_arrival}, {"deadline_missed", deadline_missed}};
     if (state) j["state"] = {{"failsafe", failsafe}};
-    if (camera) j["camera"] = {{"arrival_ns", cam_arrival}, {"bytes", cam_bytes}, {"seq_gaps", cam_gaps}};
     if (path) j["path"] = {{"arrival_ns", path_arrival}, {"valid", path_valid}};
     if (out_path.empty()) {
       std::cout << j.dump() << std::endl;

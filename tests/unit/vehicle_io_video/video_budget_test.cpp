@@ -89,19 +89,23 @@ TEST(VideoBudget, AnUnlimitedLinkGetsFullRateAndQualityAfterASlowStart) {
   EXPECT_DOUBLE_EQ(r.budget.delivered_frac(), 1.0);
 }
 
-TEST(VideoBudget, ThreeMbitSettlesOnAStreamThatFitsAtTenHertzOrMore) {
-  Sender r;
-  const Link link{3000.0};
-  r.drive(link, 10.0);
-  // From here on the stream keeps >= 10 Hz, and >= 85 % of its frames arrive: it fits the
-  // link but for a probe for more every 20 s (the probe interval), and it tolerates up to 20 %
-  // loss before backing off (loss_threshold_frac 0.8: a real link loses a few % at random).
+// After settling for `settle_s`, 40 s over the link: the stream keeps at least `min_fps`, and
+// at least 85 % of its frames arrive. It fits the link but for a probe for more every 20 s (the
+// probe interval), and it tolerates up to 20 % loss before backing off (loss_threshold_frac
+// 0.8: a real link loses a few % at random).
+void expect_steady(Sender& r, const Link& link, double settle_s, double min_fps) {
+  r.drive(link, settle_s);
   double delivered = 0.0;
   for (int w = 0; w < 80; ++w) {
     delivered += link.delivered(r.drive(link, 0.5)) / 80.0;
-    EXPECT_GE(r.budget.current().fps, 10.0) << "window " << w;
+    EXPECT_GE(r.budget.current().fps, min_fps) << "window " << w;
   }
   EXPECT_GE(delivered, 0.85);
+}
+
+TEST(VideoBudget, ThreeMbitSettlesOnAStreamThatFitsAtTenHertzOrMore) {
+  Sender r;
+  expect_steady(r, {3000.0}, 10.0, 10.0);
   // And it uses the link: not the floor of the ladder.
   EXPECT_GT(
       r.budget.current().fps * static_cast<double>(frame_bytes(r.budget.current().quality)) * 8.0 / 1000.0,
@@ -110,14 +114,7 @@ TEST(VideoBudget, ThreeMbitSettlesOnAStreamThatFitsAtTenHertzOrMore) {
 
 TEST(VideoBudget, OneMbitSettlesAtFiveHertzOrMore) {
   Sender r;
-  const Link link{1000.0};
-  r.drive(link, 15.0);
-  double delivered = 0.0;
-  for (int w = 0; w < 80; ++w) {
-    delivered += link.delivered(r.drive(link, 0.5)) / 80.0;
-    EXPECT_GE(r.budget.current().fps, 5.0) << "window " << w;
-  }
-  EXPECT_GE(delivered, 0.85);
+  expect_steady(r, {1000.0}, 15.0, 5.0);
 }
 
 TEST(VideoBudget, ALinkThatComesBackGetsTheFullStreamBack) {
