@@ -4,6 +4,19 @@
 
 namespace cohelm::geometry {
 
+CameraModel reduced(const CameraModel& cam, int factor) {
+  if (factor <= 1) return cam;
+  const double s = factor;
+  CameraModel c = cam;
+  c.width_px = cam.width_px / factor;
+  c.height_px = cam.height_px / factor;
+  c.fx_px = cam.fx_px / s;
+  c.fy_px = cam.fy_px / s;
+  c.cx_px = (cam.cx_px - 0.5 * (s - 1.0)) / s;
+  c.cy_px = (cam.cy_px - 0.5 * (s - 1.0)) / s;
+  return c;
+}
+
 CameraModel CameraModel::from_fov(int width_px, int height_px, double hfov_rad, Vec2 offset_body_m) {
   CameraModel c;
   c.width_px = width_px;

@@ -21,6 +21,12 @@ struct CameraModel {
   static CameraModel from_fov(int width_px, int height_px, double hfov_rad, Vec2 offset_body_m = {});
 };
 
+/// The model of the same camera with its image reduced by an integer factor (pixel i of the
+/// reduced image covers pixels factor*i .. factor*i+factor-1 of the full one; pixel centres at
+/// integer coordinates): size / factor (rounded down), focal lengths / factor, principal
+/// point (c - (factor - 1) / 2) / factor. factor 1 is the model itself.
+CameraModel reduced(const CameraModel& cam, int factor);
+
 /// Pixel coordinates (u right, v down), px.
 struct Pixel {
   double u{0.0};

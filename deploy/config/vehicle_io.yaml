@@ -43,7 +43,7 @@ sim:
     correlation_time_s: 30  # [0.1, 3600] s; Gauss-Markov time constant
     seed: 1  # [0, 9007199254740992] 1; seed of the current's generator
 command:
-  timeout_s: 0.3  # [0.02, 10] s; no fresh valid command for longer than this: zero setpoints, failsafe set
+  timeout_s: 0.25  # [0.02, 10] s; no fresh valid command for longer than this: zero setpoints, failsafe set
   ramp_time_s: 1  # [0, 10] s; after a failsafe the command is ramped in from 0 to 1 over this time
   max_abs_v_xi_m_s: 1.5  # [0.01, 3] m/s; a larger |v_xi| drops the command
   max_abs_v_eta_m_s: 1  # [0.01, 3] m/s; a larger |v_eta| drops the command

@@ -92,6 +92,9 @@ class CameraSource {
   /// Asks for this JPEG quality (1..100) from the next frame on; false when the source
   /// cannot change it (its frames come encoded). Camera thread only, like grab().
   virtual bool set_jpeg_quality(int /*quality*/) { return false; }
+  /// Asks for the image reduced by this factor (1..4: width and height divided by it, the
+  /// intrinsics with them) from the next frame on; false when the source cannot. Camera thread only.
+  virtual bool set_reduce(int /*factor*/) { return false; }
 };
 
 class Backend {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace cohelm::vehicle_io {
@@ -49,14 +50,18 @@ bool SimCamera::grab(CameraFrame& out) {
     ++errors_;
     return false;
   }
-  if (!encode_jpeg(image_, jpeg_quality_, out.bytes)) {
+  const geometry::CameraModel full = renderer_.camera();
+  const geometry::CameraModel model = geometry::reduced(full, reduce_);
+  if (reduce_ > 1)
+    cv::resize(image_, reduced_, cv::Size(model.width_px, model.height_px), 0, 0, cv::INTER_AREA);
+  if (!encode_jpeg(reduce_ > 1 ? reduced_ : image_, jpeg_quality_, out.bytes)) {
     ++errors_;
     return false;
   }
   out.stamp_ns = s.stamp_ns;
   out.seq = seq_++;
   out.encoding = CameraFrame::Encoding::kJpeg;
-  out.model = renderer_.camera();
+  out.model = model;
   return true;
 }
 

@@ -55,6 +55,10 @@ class SimCamera final : public CameraSource {
     jpeg_quality_ = quality < 1 ? 1 : (quality > 100 ? 100 : quality);
     return true;
   }
+  bool set_reduce(int factor) override {
+    reduce_ = factor < 1 ? 1 : (factor > 4 ? 4 : factor);
+    return true;
+  }
 
   /// Called by the backend after each step: what the camera sees from, and when. Wakes a
   /// grab() waiting for the next state.
@@ -69,12 +73,14 @@ class SimCamera final : public CameraSource {
 
   SurfaceRenderer renderer_;
   int jpeg_quality_;  // camera thread only
+  int reduce_{1};     // camera thread only
   std::uint64_t noise_seed_;
   std::mutex m_;
   std::condition_variable updated_;
   std::optional<Snapshot> snap_;  // guarded by m_
   uint64_t updates_{0};           // guarded by m_: update() calls so far
   cv::Mat image_;                 // camera thread only
+  cv::Mat reduced_;               // camera thread only: image_ reduced by reduce_
   uint32_t seq_{0};               // camera thread only
   uint64_t errors_{0};            // camera thread only
 };

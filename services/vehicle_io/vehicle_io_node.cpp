@@ -651,6 +651,7 @@ class Node {
     for (auto& l : bp.ladder) l.quality = std::min(l.quality, cfg_.sim.jpeg_quality);
     video::VideoBudget budget(bp);
     const bool adaptive = cfg_.video.adaptive && cam.set_jpeg_quality(budget.current().quality);
+    if (adaptive) cam.set_reduce(budget.current().reduce);
     if (cfg_.video.adaptive && !adaptive)
       ctx_.log().warn("video: this camera cannot change its encoding; only the frame rate adapts");
     double next_publish_s = 0.0;
@@ -661,8 +662,9 @@ class Node {
       if (cfg_.video.adaptive && fit_video(budget, cam, adaptive, now_s)) {
         const auto& l = budget.current();
         ctx_.log().info(
-            "video: {:.0f} Hz, JPEG quality {} (budget {:.0f} kbit/s, {:.0f} % of the frames delivered)",
-            l.fps, l.quality, budget.budget_kbit_s(), 100.0 * budget.delivered_frac());
+            "video: {:.0f} Hz, JPEG quality {}, size 1/{} (budget {:.0f} kbit/s, {:.0f} % of the frames "
+            "delivered)",
+            l.fps, l.quality, l.reduce, budget.budget_kbit_s(), 100.0 * budget.delivered_frac());
       }
       // Frames beyond the level's rate are not rendered at all (the seq stays contiguous
       // over the frames sent, so the receiver's gaps are losses on the link).
@@ -713,7 +715,10 @@ class Node {
           now_s, {fb.first_seq, fb.last_seq, fb.frames_received, fb.bytes_received, fb.window_s});
     });
     changed |= budget.tick(now_s);
-    if (changed && set_quality) cam.set_jpeg_quality(budget.current().quality);
+    if (changed && set_quality) {
+      cam.set_jpeg_quality(budget.current().quality);
+      cam.set_reduce(budget.current().reduce);
+    }
     return changed;
   }
 

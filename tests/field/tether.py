@@ -53,6 +53,14 @@ def can_run() -> str | None:
     return None
 
 
+def skip_unless_runnable() -> None:
+    """For the tests: skip, saying why, where the harness cannot run."""
+    why = can_run()
+    if why:
+        import unittest
+        raise unittest.SkipTest(f"the tether harness cannot run here: {why}")
+
+
 def sh(*argv: str) -> None:
     p = subprocess.run(list(argv), capture_output=True, text=True)
     if p.returncode != 0:
@@ -69,11 +77,13 @@ def pct(xs: list[float], q: float) -> float:
 class Tether:
     """Two namespaces, one veth pair, optional tbf shaping on both ends."""
 
-    def __init__(self, rate_mbit: float | None):
+    def __init__(self, rate_mbit: float | None, qos: bool = True, loss_permille: int = 0):
         tag = f"{os.getpid() % 100000}"
         self.robot, self.surface = f"cohelm-robot-{tag}", f"cohelm-surface-{tag}"
         self.if_robot, self.if_surface = f"cr{tag}", f"cs{tag}"
         self.rate_mbit = rate_mbit
+        self.qos = qos
+        self.loss_permille = loss_permille
         self.procs: list[tuple[str, subprocess.Popen]] = []
 
     def __enter__(self) -> Tether:
@@ -86,14 +96,26 @@ class Tether:
                 sh("ip", "-n", ns, "addr", "add", f"{ip}/30", "dev", dev)
                 sh("ip", "-n", ns, "link", "set", "lo", "up")
                 sh("ip", "-n", ns, "link", "set", dev, "up")
-                if self.rate_mbit:
-                    # burst: a few full frames' worth of bytes at most; latency bounds the queue
+                if self.rate_mbit and self.qos:
+                    # what a field team runs on both machines: the shipped shaper with a priority band
+                    sh("ip", "netns", "exec", ns, os.path.join(ROOT, "deploy", "tether", "tether-qos.sh"), dev,
+                       str(int(self.rate_mbit * 1000)), "50")
+                elif self.rate_mbit:
+                    # a plain FIFO link: burst a few frames' worth of bytes at most; latency bounds the queue
                     sh("tc", "-n", ns, "qdisc", "add", "dev", dev, "root", "tbf", "rate", f"{self.rate_mbit}mbit",
                        "burst", "32kbit", "latency", "50ms")
         except Exception:
             self.__exit__(None, None, None)
             raise
         return self
+
+    def qdisc_stats(self) -> str:
+        """Sent/dropped/overlimits of the shaping on both ends (tc -s), for the log."""
+        out = []
+        for ns, dev in ((self.robot, self.if_robot), (self.surface, self.if_surface)):
+            p = subprocess.run(["tc", "-n", ns, "-s", "qdisc", "show", "dev", dev], capture_output=True, text=True)
+            out.append(f"== {ns} {dev}\n{p.stdout}")
+        return "".join(out)
 
     def __exit__(self, *exc) -> None:
         for _, p in reversed(self.procs):
@@ -111,8 +133,12 @@ class Tether:
 
     def env(self, side: str, domain: int) -> dict[str, str]:
         robot = side == "robot"
-        return dict(os.environ, COHELM_SOURCE_DIR=ROOT, COHELM_DOMAIN=str(domain),
-                    CYCLONEDDS_URI=f"file://{ROOT}/deploy/cyclonedds/{'robot' if robot else 'surface'}.xml",
+        uri = f"file://{ROOT}/deploy/cyclonedds/{'robot' if robot else 'surface'}.xml"
+        if self.loss_permille:
+            # Cyclone drops this many per mille of the packets it sends (every process, both
+            # sides: the tether's loss, and the loopback inside each machine as well)
+            uri += f",<Internal><Test><XmitLossiness>{self.loss_permille}</XmitLossiness></Test></Internal>"
+        return dict(os.environ, COHELM_SOURCE_DIR=ROOT, COHELM_DOMAIN=str(domain), CYCLONEDDS_URI=uri,
                     COHELM_TETHER_IF=self.if_robot if robot else self.if_surface,
                     SURFACE_IP=SURFACE_IP, VEHICLE_IP=ROBOT_IP)
 
@@ -148,24 +174,32 @@ class Result:
     figures: dict = field(default_factory=dict)
 
 
-def run_trial(rate_mbit: float | None, cut: bool, out_dir: str, domain: int = 67,
-              scenario: str = "u_path", cut_at_s: float = 15.0, cut_for_s: float = 3.0) -> Result:
+def services(scenario: str, rate_mbit: float | None, robot_probe: tuple[str, str],
+             surface_probe: tuple[str, str]) -> dict[str, tuple[str, list[str]]]:
+    """The processes of a trial across the tether: name -> (side, argv). The probes get
+    (topics, output file)."""
+    # a slow start on the shaped link, as a field deployment over a narrow tether would set it
     start_kbit_s = min(20000, int(500 * rate_mbit)) if rate_mbit else 20000
+    return {
+        "vehicle_io": ("robot", [f"{BIN}/vehicle_io", "--set", f"sim.scenario={scenario}",
+                                 "--set", f"video.start_kbit_s={start_kbit_s}"]),
+        "probe_robot": ("robot", [f"{BIN}/tether_probe", "--topics", robot_probe[0], "--out", robot_probe[1]]),
+        "vision": ("surface", [f"{BIN}/vision"]),
+        "control": ("surface", [f"{BIN}/control"]),
+        "haptic_console": ("surface", [f"{BIN}/haptic_console", "--device", "sim"]),
+        "probe_surface": ("surface", [f"{BIN}/tether_probe", "--topics", surface_probe[0], "--out", surface_probe[1]]),
+    }
+
+
+def run_trial(rate_mbit: float | None, cut: bool, out_dir: str, domain: int = 67,
+              scenario: str = "u_path", cut_at_s: float = 15.0, cut_for_s: float = 3.0, qos: bool = True,
+              loss_permille: int = 0) -> Result:
     os.makedirs(out_dir, exist_ok=True)
     res = Result(rate_mbit)
-    with Tether(rate_mbit) as t:
+    with Tether(rate_mbit, qos, loss_permille) as t:
         probe_r = os.path.join(out_dir, "probe_robot.json")
         probe_s = os.path.join(out_dir, "probe_surface.json")
-        svc = {
-            # a slow start on the shaped link, as a field deployment over a narrow tether would set it
-            "vehicle_io": ("robot", [f"{BIN}/vehicle_io", "--set", f"sim.scenario={scenario}",
-                                     "--set", f"video.start_kbit_s={start_kbit_s}"]),
-            "probe_robot": ("robot", [f"{BIN}/tether_probe", "--topics", "command,state", "--out", probe_r]),
-            "vision": ("surface", [f"{BIN}/vision"]),
-            "control": ("surface", [f"{BIN}/control"]),
-            "haptic_console": ("surface", [f"{BIN}/haptic_console", "--device", "sim"]),
-            "probe_surface": ("surface", [f"{BIN}/tether_probe", "--topics", "feedback,path", "--out", probe_s]),
-        }
+        svc = services(scenario, rate_mbit, ("command,state", probe_r), ("feedback,path", probe_s))
         procs = {n: t.start(side, n, argv, domain, out_dir) for n, (side, argv) in svc.items()}
         for n, p in procs.items():
             wait_line(os.path.join(out_dir, f"{n}.log"), "ready", p, 60)
@@ -184,6 +218,8 @@ def run_trial(rate_mbit: float | None, cut: bool, out_dir: str, domain: int = 67
             t.set_link(True)
         rc = trial.wait(timeout=300)
         t_end = time.time_ns()
+        with open(os.path.join(out_dir, "qdisc.txt"), "w") as f:
+            f.write(t.qdisc_stats())
         for n in ("probe_robot", "probe_surface"):
             procs[n].send_signal(signal.SIGTERM)
             procs[n].wait(timeout=10)
@@ -242,6 +278,9 @@ def main() -> int:
     ap.add_argument("--rates", default="10,3,1", help="Mbit/s, comma-separated; 0 = unshaped")
     ap.add_argument("--cut", action="store_true", help="cut the link for 3 s in mid-trial")
     ap.add_argument("--scenario", default="u_path")
+    ap.add_argument("--plain", action="store_true",
+                    help="shape with a plain FIFO (tbf) instead of deploy/tether/tether-qos.sh")
+    ap.add_argument("--loss", type=int, default=0, help="per mille of packets every process drops on send")
     ap.add_argument("--json", help="write the figures here")
     ap.add_argument("--keep", help="keep logs and probe files in this folder")
     a = ap.parse_args()
@@ -254,7 +293,8 @@ def main() -> int:
     base = a.keep or tempfile.mkdtemp(prefix="cohelm-tether-")
     results = []
     for r in [float(x) for x in a.rates.split(",")]:
-        res = run_trial(r or None, a.cut, os.path.join(base, f"rate_{r:g}"), scenario=a.scenario)
+        res = run_trial(r or None, a.cut, os.path.join(base, f"rate_{r:g}"), scenario=a.scenario,
+                        qos=not a.plain, loss_permille=a.loss)
         results.append({"rate_mbit": r, "rmse_e2_m": res.trial.get("rmse_e2_m"),
                         "assist_active_fraction": res.trial.get("assist_active_fraction"),
                         "goal": res.trial.get("goal_reached", res.trial.get("goal")), **res.figures})
@@ -267,10 +307,15 @@ def main() -> int:
                  f"{row['back_to_command_ms']:.0f} ms, failsafe cleared {row['back_to_failsafe_clear_ms']:.0f} ms, "
                  f"backlog {row['cut_backlog_commands']} commands up to {row['cut_backlog_max_age_ms']:.0f} ms old"
                  if a.cut else ""), flush=True)
-    if a.json:
-        with open(a.json, "w") as f:
+    return finish(results, a.json, a.keep, base)
+
+
+def finish(results, json_path: str | None, keep: str | None, base: str) -> int:
+    """Writes the figures to json_path (if any) and removes the run's folder unless kept."""
+    if json_path:
+        with open(json_path, "w") as f:
             json.dump(results, f, indent=1)
-    if not a.keep:
+    if not keep:
         shutil.rmtree(base, ignore_errors=True)
     return 0
 

@@ -5,7 +5,12 @@
 // and writes one JSON document on SIGTERM/SIGINT or after --duration:
 //   command: latency_ms of every control/command (arrival - stamp_ns), arrival_ns, deadline
 //            misses seen by a reader with the command profile's deadline;
-//   state:   failsafe transitions [arrival_ns, failsafe, reason] of vehicle/state;
+//   command also: speed_sum of each (|v_xi| + |v_eta| + |omega|, 0 = a zero command) and how
+//            many had a non-finite field;
+//   state:   failsafe transitions [arrival_ns, failsafe, reason] of vehicle/state, and
+//            [arrival_ns, commands_applied, failsafe] of every sample;
+//   truth:   sim/truth (the simulator's thrusters): [arrival_ns, largest |thrust|] of every
+//            sample and how many had a non-finite thrust;
 //   path:    arrival_ns of every vision/path and whether it was valid;
 //   feedback: vision's camera/feedback reports [arrival_ns, frames_received, bytes_received]
 //            (what reached vision: the probe must not subscribe to camera/image across the
@@ -15,8 +20,10 @@
 #include <dds/dds.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <fstream>
@@ -35,6 +42,7 @@
 #include "common/runtime/runtime.hpp"
 #include "control.h"
 #include "perception.h"
+#include "sim.h"
 #include "vehicle.h"
 
 namespace {
@@ -53,7 +61,7 @@ int main(int argc, char** argv) {
   std::string out_path;
   app.add_option("--domain", domain, "DDS domain (default $COHELM_DOMAIN)");
   app.add_option("--duration", duration_s, "stop after this long, s")->check(CLI::Range(0.1, 3600.0));
-  app.add_option("--topics", topics, "command, state, path, feedback")->delimiter(',')->required();
+  app.add_option("--topics", topics, "command, state, truth, path, feedback")->delimiter(',')->required();
   app.add_option("--out", out_path, "JSON file (default stdout)");
   CLI11_PARSE(app, argc, argv);
 
@@ -72,9 +80,12 @@ int main(int argc, char** argv) {
     std::optional<dds::Reader<cohelm_vehicle_VehicleState>> state;
     std::optional<dds::Reader<cohelm_perception_PathObservation>> path;
     std::optional<dds::Reader<cohelm_camera_CameraFeedback>> feedback;
+    std::optional<dds::Reader<cohelm_sim_SimTruth>> truth;
     if (want("command"))
       cmd.emplace(pp, std::string(dds::topics::kControlCommand), dds::Profile::Command, qos);
     if (want("state")) state.emplace(pp, std::string(dds::topics::kVehicleState), dds::Profile::Sensor, qos);
+    if (want("truth"))
+      truth.emplace(pp, std::string(dds::topics::kSimTruth), dds::Profile::Sensor, qos, true, 64);
     if (want("path"))
       path.emplace(pp, std::string(dds::topics::kVisionPath), dds::Profile::Command, qos, true, 8);
     if (want("feedback"))
@@ -87,6 +98,11 @@ int main(int argc, char** argv) {
     uint64_t deadline_missed = 0;
     nlohmann::json failsafe = nlohmann::json::array();
     std::optional<bool> last_failsafe;
+    nlohmann::json states = nlohmann::json::array();
+    std::vector<double> speed_sum;
+    uint64_t cmd_nonfinite = 0;
+    nlohmann::json thrust = nlohmann::json::array();
+    uint64_t thrust_nonfinite = 0;
     std::vector<int64_t> path_arrival;
     std::vector<int> path_valid;
     nlohmann::json reports = nlohmann::json::array();
@@ -104,6 +120,9 @@ int main(int argc, char** argv) {
           const int64_t now = dds::now_ns();
           lat_ms.push_back(static_cast<double>(now - c.stamp_ns) * 1e-6);
           cmd_arrival.push_back(now);
+          const double sum = std::abs(c.v_xi_m_s) + std::abs(c.v_eta_m_s) + std::abs(c.omega_rad_s);
+          if (!std::isfinite(sum)) ++cmd_nonfinite;
+          speed_sum.push_back(std::isfinite(sum) ? sum : -1.0);
         });
         deadline_missed += cmd->poll_events().deadline_missed_change;
       }
@@ -113,6 +132,20 @@ int main(int argc, char** argv) {
             failsafe.push_back({dds::now_ns(), s.failsafe, static_cast<int>(s.failsafe_reason)});
             last_failsafe = s.failsafe;
           }
+          states.push_back({dds::now_ns(), s.commands_applied, s.failsafe});
+        });
+      }
+      if (truth) {
+        truth->take_each([&](const cohelm_sim_SimTruth& t, const dds_sample_info_t&) {
+          const double f[] = {t.thrust_n_0, t.thrust_n_1, t.thrust_n_2, t.thrust_n_3};
+          double m = 0.0;
+          bool finite = true;
+          for (double x : f) {
+            finite = finite && std::isfinite(x);
+            m = std::max(m, std::abs(x));
+          }
+          if (!finite) ++thrust_nonfinite;
+          thrust.push_back({dds::now_ns(), finite ? m : -1.0});
         });
       }
       if (feedback) {
@@ -129,9 +162,13 @@ int main(int argc, char** argv) {
     }
     if (feedback) j["feedback"] = reports;
     if (cmd)
-      j["command"] = {
-          {"latency_ms", lat_ms}, {"arrival_ns", cmd_arrival}, {"deadline_missed", deadline_missed}};
-    if (state) j["state"] = {{"failsafe", failsafe}};
+      j["command"] = {{"latency_ms", lat_ms},
+                      {"arrival_ns", cmd_arrival},
+                      {"deadline_missed", deadline_missed},
+                      {"speed_sum", speed_sum},
+                      {"nonfinite", cmd_nonfinite}};
+    if (state) j["state"] = {{"failsafe", failsafe}, {"samples", states}};
+    if (truth) j["truth"] = {{"max_abs_thrust_n", thrust}, {"nonfinite", thrust_nonfinite}};
     if (path) j["path"] = {{"arrival_ns", path_arrival}, {"valid", path_valid}};
     if (out_path.empty()) {
       std::cout << j.dump() << std::endl;

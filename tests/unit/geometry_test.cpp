@@ -127,6 +127,23 @@ TEST(Geometry, CameraIntrinsicsAndAKnownPointAtAKnownPixel) {
   EXPECT_NEAR(project_world(cam, q, {1.9, 1.25}, 1.4).u, 346.74008, 1e-4);
 }
 
+TEST(Geometry, AReducedImageSeesEveryPointAtTheReducedPixel) {
+  // Pixel i of the half image covers pixels 2i and 2i+1: its centre is full pixel 2i + 0.5.
+  const CameraModel cam = CameraModel::from_fov(640, 480, 80.0 * kPi / 180.0);
+  const CameraModel half = reduced(cam, 2);
+  EXPECT_EQ(half.width_px, 320);
+  EXPECT_EQ(half.height_px, 240);
+  EXPECT_DOUBLE_EQ(half.cx_px, 159.5);  // the centre of a 320-px image
+  EXPECT_DOUBLE_EQ(half.fx_px, cam.fx_px / 2.0);
+  for (const Vec2 p : {Vec2{0.3, 0.2}, Vec2{-0.4, 0.5}, Vec2{0.1, -0.6}}) {
+    const Pixel f = project_body(cam, p, 1.1);
+    const Pixel h = project_body(half, p, 1.1);
+    EXPECT_NEAR(h.u, (f.u - 0.5) / 2.0, 1e-9);
+    EXPECT_NEAR(h.v, (f.v - 0.5) / 2.0, 1e-9);
+  }
+  EXPECT_EQ(reduced(cam, 1).fx_px, cam.fx_px);
+}
+
 TEST(Geometry, LateralReferenceHasZeroE1OnArcsAndPicksTheNearCrossing) {
   // A U path: its lateral line crosses both legs; the nearer one must win.
   Path path({0, 0, 0}, {{3.0, 0.0}, {kPi * 0.5, 2.0}, {3.0, 0.0}, {1.0, -1.3}});

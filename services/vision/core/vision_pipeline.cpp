@@ -76,15 +76,10 @@ Observation VisionPipeline::run(const FrameView& frame, const geometry::CameraMo
     return invalid(ObservationStatus::kBadFrame, "frame size differs from the camera model");
   }
   // A reduced image has its own intrinsics: pixel i covers frame pixels s*i .. s*i+s-1.
-  geometry::CameraModel cam = cam_in;
+  geometry::CameraModel cam = geometry::reduced(cam_in, img.scale);
   if (img.scale > 1) {
-    const double s = img.scale;
-    cam.width_px = any.cols;
+    cam.width_px = any.cols;  // libjpeg's reduced output rounds up
     cam.height_px = any.rows;
-    cam.fx_px /= s;
-    cam.fy_px /= s;
-    cam.cx_px = (cam.cx_px - 0.5 * (s - 1.0)) / s;
-    cam.cy_px = (cam.cy_px - 0.5 * (s - 1.0)) / s;
   }
   if (!(cam.fx_px > 0.0) || !(cam.fy_px > 0.0) || !std::isfinite(cam.cx_px) || !std::isfinite(cam.cy_px) ||
       !std::isfinite(cam.offset_body_m.x) || !std::isfinite(cam.offset_body_m.y)) {

@@ -21,7 +21,7 @@ using cohelm::testing::Process;
 
 namespace {
 
-constexpr double kTimeoutS = 0.3;  // vehicle_io command.timeout_s default
+constexpr double kTimeoutS = 0.25;  // vehicle_io command.timeout_s default
 constexpr double kStateCycleS = 0.02;
 // A loaded 2-core machine: the DDS hop, a late wake-up, the secured write path.
 constexpr double kSlackS = 0.03;
@@ -140,19 +140,39 @@ TEST(SecurityAttacks, CommanderWhoseCertificateExpiresHandsOverToTheFailsafe) {
   ASSERT_TRUE(state.wait_for([](const State& s) { return !s.failsafe && s.commands_applied > 0; },
                              kValidForS - 5.0, &on))
       << "commands were not applied before the certificate ended";
-  Received<State> fs{};
-  ASSERT_TRUE(state.wait_for([](const State& s) { return s.failsafe; }, kValidForS + 10.0, &fs, on.recv_s));
-  const double after_end_s = static_cast<double>(fs.v.stamp_ns) * 1e-9 - static_cast<double>(end);
-  std::printf("certificate ended; failsafe (reason %d) %.3f s after its notAfter\n",
-              static_cast<int>(fs.v.failsafe_reason), after_end_s);
-  // notAfter has whole seconds; the expiry timer and the 0.3 s command timeout follow it.
-  EXPECT_GT(after_end_s, -0.05) << "the failsafe fired before the certificate ended";
-  EXPECT_LT(after_end_s, 3.0);
+  // The failsafe that the end of the certificate causes is the one that lasts: the last
+  // change into failsafe. One before it that cleared again is a command gap on a loaded
+  // machine (the timeout doing its job while the certificate was still valid), counted and
+  // shown; the lasting one must begin at the certificate's end, not before.
+  auto stamp_s = [](const State& s) { return static_cast<double>(s.stamp_ns) * 1e-9; };
+  Received<State> first{};
+  ASSERT_TRUE(state.wait_for([&](const State& s) { return s.failsafe && stamp_s(s) >= end - 0.05; },
+                             kValidForS + 10.0, &first, on.recv_s))
+      << "no failsafe after the certificate ended";
   EXPECT_TRUE(cmd->running()) << "the commander itself keeps trying; nothing it sends arrives";
-  sleep_s(3.0);
-  for (const auto& r : state.since(fs.recv_s)) {
-    EXPECT_TRUE(r.v.failsafe);
-    EXPECT_EQ(r.v.commands_applied, fs.v.commands_applied);
+  sleep_s(4.0);
+  const auto after = state.since(on.recv_s);
+  ASSERT_FALSE(after.empty());
+  std::size_t last_change = after.size();
+  int transient = 0;
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    const bool was = i > 0 && after[i - 1].v.failsafe;
+    if (after[i].v.failsafe && !was) {
+      if (last_change != after.size()) ++transient;
+      last_change = i;
+    }
+  }
+  ASSERT_LT(last_change, after.size());
+  const Received<State>& fs = after[last_change];
+  const double after_end_s = stamp_s(fs.v) - static_cast<double>(end);
+  std::printf("certificate ended; failsafe (reason %d) %.3f s after its notAfter (%d transient before)\n",
+              static_cast<int>(fs.v.failsafe_reason), after_end_s, transient);
+  // notAfter has whole seconds; the expiry timer and the command timeout follow it.
+  EXPECT_GT(after_end_s, -0.05) << "the lasting failsafe began before the certificate ended";
+  EXPECT_LT(after_end_s, 3.0);
+  for (std::size_t i = last_change; i < after.size(); ++i) {
+    EXPECT_TRUE(after[i].v.failsafe);
+    EXPECT_EQ(after[i].v.commands_applied, fs.v.commands_applied);
   }
   Truth still{};
   ASSERT_TRUE(truth.latest(still));

@@ -16,7 +16,7 @@ using cohelm::testing::Process;
 
 namespace {
 
-constexpr double kTimeoutS = 0.3;      // command.timeout_s default
+constexpr double kTimeoutS = 0.25;     // command.timeout_s default
 constexpr double kRampS = 1.0;         // command.ramp_time_s default
 constexpr double kStateCycleS = 0.02;  // rates.state_hz default 50
 // Scheduling slack for a loaded 2-core machine: the DDS hop and a late wake-up.

@@ -55,12 +55,13 @@ TEST(CommandGate, NoCommandAtStart) {
 }
 
 TEST(CommandGate, TimeoutZeroesWithinTimeoutPlusOneStep) {
-  CommandGate g;  // timeout 0.3 s
+  CommandGate g;
+  const double timeout = CommandGateParams{}.timeout_s;  // 0.25 s
   double last_rx = 0.0;
   const double first = run(g, {0.3, 0.1, 0.2}, 0.0, 2.0, 3.0, &last_rx);
   ASSERT_GT(first, 0.0);
-  EXPECT_GT(first, last_rx + 0.3);
-  EXPECT_LE(first, last_rx + 0.3 + kStep + 1e-9);
+  EXPECT_GT(first, last_rx + timeout);
+  EXPECT_LE(first, last_rx + timeout + kStep + 1e-9);
   const GateOutput o = g.update(first);
   EXPECT_EQ(o.reason, FailsafeReason::kCommandTimeout);
   expect_zero(o);
@@ -68,7 +69,7 @@ TEST(CommandGate, TimeoutZeroesWithinTimeoutPlusOneStep) {
   CommandGate k;
   for (int i = 0; i <= 100; ++i) k.submit({0.3, 0.0, 0.0}, 0.02 * i);  // fresh up to 2 s
   for (int i = 0; i <= 1000; ++i) k.update(0.002 * i);
-  const GateOutput fresh = k.update(2.0 + 0.3 - 1e-6);
+  const GateOutput fresh = k.update(2.0 + timeout - 1e-6);
   EXPECT_FALSE(fresh.failsafe);
   EXPECT_NEAR(fresh.setpoint.u_m_s, 0.3, 1e-12);
 }

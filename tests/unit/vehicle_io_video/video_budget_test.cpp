@@ -15,8 +15,12 @@ namespace video = cohelm::vehicle_io::video;
 
 namespace {
 
-// Bytes of one 640x480 pool frame at a JPEG quality (about the renderer's sizes: 18 KB at 85).
-std::size_t frame_bytes(int quality) { return static_cast<std::size_t>(4000 + 165 * quality); }
+// Bytes of one 640x480 pool frame at a JPEG quality (about the renderer's sizes: 18 KB at 85),
+// and a quarter of it at half size (measured over the tether: 3.3-3.8 KB at quality 55).
+std::size_t frame_bytes(int quality, int reduce = 1) {
+  return static_cast<std::size_t>((4000 + 165 * quality) / (reduce * reduce));
+}
+std::size_t frame_bytes(const video::Level& l) { return frame_bytes(l.quality, l.reduce); }
 
 struct Link {
   double capacity_kbit_s;
@@ -47,7 +51,7 @@ struct Sender {
     while (t_s < end - 1e-9) {
       const auto& l = budget.current();
       const int n = std::max(1, static_cast<int>(std::lround(l.fps * 0.5)));
-      const std::size_t bytes = frame_bytes(l.quality);
+      const std::size_t bytes = frame_bytes(l);
       offered = l.fps * static_cast<double>(bytes) * 8.0 / 1000.0;
       const double frac = link.delivered(offered);
       video::Feedback fb;
@@ -107,14 +111,20 @@ TEST(VideoBudget, ThreeMbitSettlesOnAStreamThatFitsAtTenHertzOrMore) {
   Sender r;
   expect_steady(r, {3000.0}, 10.0, 10.0);
   // And it uses the link: not the floor of the ladder.
-  EXPECT_GT(
-      r.budget.current().fps * static_cast<double>(frame_bytes(r.budget.current().quality)) * 8.0 / 1000.0,
-      1500.0);
+  EXPECT_GT(r.budget.current().fps * static_cast<double>(frame_bytes(r.budget.current())) * 8.0 / 1000.0,
+            1500.0);
 }
 
 TEST(VideoBudget, OneMbitSettlesAtFiveHertzOrMore) {
   Sender r;
   expect_steady(r, {1000.0}, 15.0, 5.0);
+}
+
+TEST(VideoBudget, ALinkTooNarrowForFullFramesAtTenHertzHalvesThemAndKeepsTheRate) {
+  // 500 kbit/s: 10 Hz at quality 30 needs about 720 kbit/s in full size, 390 at half size and 15 Hz
+  Sender r;
+  expect_steady(r, {500.0}, 20.0, 10.0);
+  EXPECT_EQ(r.budget.current().reduce, 2);
 }
 
 TEST(VideoBudget, ALinkThatComesBackGetsTheFullStreamBack) {
@@ -134,10 +144,13 @@ TEST(VideoBudget, NothingArrivingBacksOffToTheFloorQuickly) {
   Sender r(p);
   r.drive({1e6}, 2.0);
   r.drive({0.0}, 6.0);  // every frame lost: reports of 0 frames
-  EXPECT_EQ(r.budget.level(), r.budget.ladder().size() - 1);
-  EXPECT_LT(r.budget.budget_kbit_s(), r.budget.estimate_kbit_s(r.budget.level()));
+  EXPECT_EQ(r.budget.current().reduce, 2) << "down to the half-size levels within 6 s";
   r.drive({0.0}, 4.0);
   EXPECT_DOUBLE_EQ(r.budget.budget_kbit_s(), p.min_kbit_s);
+  // the best level that fits the floor (the cheapest ones are below it)
+  const std::size_t lvl = r.budget.level();
+  EXPECT_LE(r.budget.estimate_kbit_s(lvl), p.min_kbit_s);
+  if (lvl > 0) EXPECT_GT(r.budget.estimate_kbit_s(lvl - 1), p.min_kbit_s);
 }
 
 TEST(VideoBudget, ACutLinkIsNoCongestion) {
@@ -192,7 +205,20 @@ TEST(VideoBudget, TheLadderStepsRateDownBeforeQuality) {
   ASSERT_GE(l.size(), 8u);
   EXPECT_DOUBLE_EQ(l.front().fps, 30.0);
   EXPECT_EQ(l.front().quality, 85);
+  EXPECT_EQ(l.front().reduce, 1);
+  EXPECT_EQ(l.back().reduce, 2);
+  EXPECT_DOUBLE_EQ(l.back().fps, 5.0);
   for (std::size_t i = 1; i < l.size(); ++i) {
+    // every step is cheaper (by the size model above)
+    EXPECT_LT(l[i].fps * static_cast<double>(frame_bytes(l[i])),
+              l[i - 1].fps * static_cast<double>(frame_bytes(l[i - 1])))
+        << "level " << i;
+    EXPECT_GE(l[i].reduce, l[i - 1].reduce) << "the image is halved once, at the end";
+    if (l[i].reduce > 1) {
+      EXPECT_TRUE(l[i - 1].reduce > 1 || (l[i - 1].fps <= 10.0 && l[i - 1].quality <= 30))
+          << "the full image goes only after 10 Hz at quality 30";
+      continue;
+    }
     EXPECT_LE(l[i].fps, l[i - 1].fps);
     EXPECT_LE(l[i].quality, l[i - 1].quality);
     EXPECT_TRUE(l[i].fps < l[i - 1].fps || l[i].quality < l[i - 1].quality) << "level " << i;

@@ -37,7 +37,7 @@ enum class FailsafeReason : std::uint8_t {
 const char* to_string(FailsafeReason reason);
 
 struct CommandGateParams {
-  double timeout_s{0.3};    ///< command age beyond which the failsafe fires, default 0.3, (0, 10], s
+  double timeout_s{0.25};   ///< command age beyond which the failsafe fires, default 0.25, (0, 10], s
   double ramp_time_s{1.0};  ///< time to ramp back to the full command after a failsafe, default 1, [0, 10], s
   double max_abs_u_m_s{1.5};    ///< largest accepted |v_xi|, default 1.5 (BlueROV2 top speed), (0, 3], m/s
   double max_abs_v_m_s{1.0};    ///< largest accepted |v_eta|, default 1, (0, 3], m/s

@@ -17,6 +17,12 @@ double quality_prior(int q) {
   return 0.2 + 0.8 * x * x * x;
 }
 
+// JPEG size against the image reduction: fewer pixels, but the header and the tape's edges
+// stay; a conservative (high) guess until frames at the level have been sent.
+double reduce_prior(int reduce) { return 1.0 / std::pow(static_cast<double>(std::max(1, reduce)), 1.5); }
+
+double size_prior(const Level& l) { return quality_prior(l.quality) * reduce_prior(l.reduce); }
+
 // After a back-off the frames already queued still arrive late or not at all; one more
 // report of loss within this time says nothing new.
 constexpr double kHoldAfterDecreaseS = 1.0;
@@ -56,8 +62,10 @@ std::vector<Level> default_ladder(double max_fps) {
     if (f < fifteen) l.push_back({f, 55});
   const double ten = std::min(10.0, max_fps);
   for (int q : {40, 30}) l.push_back({ten, q});
+  l.push_back({fifteen, 55, 2});
+  for (int q : {55, 30}) l.push_back({ten, q, 2});
   for (double f : {8.0, 6.0, 5.0})
-    if (f < ten) l.push_back({f, 30});
+    if (f < ten) l.push_back({f, 30, 2});
   return l;
 }
 
@@ -75,7 +83,8 @@ void validate(const BudgetParams& p) {
   require(p.size_mean_weight > 0.0 && p.size_mean_weight <= 1.0, "size_mean_weight", "must be in (0, 1]");
   require(p.initial_frame_bytes >= 0.0, "initial_frame_bytes", "must be >= 0");
   for (const auto& l : p.ladder)
-    require(l.fps > 0.0 && l.quality >= 1 && l.quality <= 100, "ladder", "fps > 0 and quality in [1, 100]");
+    require(l.fps > 0.0 && l.quality >= 1 && l.quality <= 100 && l.reduce >= 1 && l.reduce <= 4, "ladder",
+            "fps > 0, quality in [1, 100] and reduce in [1, 4]");
 }
 
 VideoBudget::VideoBudget(BudgetParams p) : p_(std::move(p)), budget_kbit_s_(p_.start_kbit_s) {
@@ -97,9 +106,9 @@ double VideoBudget::estimate_kbit_s(std::size_t lvl) const {
       for (std::size_t i = 0; i < mean_bytes_.size(); ++i)
         if (mean_bytes_[i] > 0.0) ref = i;
       if (ref == p_.ladder.size())
-        return l.fps * p_.initial_frame_bytes * quality_prior(l.quality) / quality_prior(85) * 8.0 / 1000.0;
+        return l.fps * p_.initial_frame_bytes * size_prior(l) / quality_prior(85) * 8.0 / 1000.0;
     }
-    bytes = mean_bytes_[ref] * quality_prior(l.quality) / quality_prior(p_.ladder[ref].quality);
+    bytes = mean_bytes_[ref] * size_prior(l) / size_prior(p_.ladder[ref]);
   }
   return l.fps * bytes * 8.0 / 1000.0;
 }

@@ -36,6 +36,7 @@ namespace cohelm::vehicle_io::video {
 struct Level {
   double fps{30.0};  ///< frames per second published, Hz
   int quality{85};   ///< JPEG quality, 1..100
+  int reduce{1};     ///< image size divided by this (1 full, 2 half width and height), 1..4
 };
 
 struct BudgetParams {
@@ -56,8 +57,10 @@ struct BudgetParams {
   std::vector<Level> ladder{};          ///< best first; empty: default_ladder(30)
 };
 
-/// Frame rate steps down to 15 Hz first, then quality to 55, then rate to 10 Hz, quality to 30,
-/// and rate to 5 Hz (vision needs about 10 valid observations a second).
+/// Frame rate steps down to 15 Hz first, then quality to 55, then rate to 10 Hz and quality to
+/// 30; below that the image is halved (a quarter of the pixels: vision finds the tape at 320x240
+/// too) at 15 Hz then 10 Hz, quality 55 then 30, and the rate steps to 5 Hz (vision needs about 10 valid
+/// observations a second, and more of them at half size serve it better than fewer full ones).
 std::vector<Level> default_ladder(double max_fps);
 
 /// Throws std::invalid_argument naming the field for a parameter out of range.
