@@ -151,7 +151,7 @@ async function main() {
       if (f && tFailsafe === null) tFailsafe = f.t;
       await sleep(10);
     }
-    check(tNeutral !== null && tNeutral - tKill < 1.0, `neutral MANUAL_CONTROL ${tNeutral ? (tNeutral - tKill).toFixed(3) : 'never'} s after the writer was killed (timeout 0.3 s)`);
+    check(tNeutral !== null && tNeutral - tKill < 1.0, `neutral MANUAL_CONTROL ${tNeutral ? (tNeutral - tKill).toFixed(3) : 'never'} s after the writer was killed (timeout 0.25 s)`);
     check(tFailsafe !== null && tFailsafe - tKill < 1.0, `failsafe in vehicle/state after ${tFailsafe ? (tFailsafe - tKill).toFixed(3) : 'never'} s`);
     await sleep(1000);
     const mcD = fake.of(MANUAL_CONTROL, tKill + 0.5);

@@ -133,7 +133,7 @@ TEST(VehicleIoMotion, NonFiniteAndHugeCommandsAreDroppedAndMotionIsUnaffected) {
       {"non-finite depth", 0.2, 0.0, 0.0, nan},       {"depth out of range", 0.2, 0.0, 0.0, 100.0},
   };
   // Each burst: 4 bad samples 30 ms apart (one per vehicle_io step at least), i.e. no valid
-  // command for ~0.14 s, well inside the 0.3 s timeout; then valid ones again.
+  // command for ~0.14 s, well inside the 0.25 s timeout; then valid ones again.
   constexpr int kPerBurst = 4;
   uint32_t dropped_before = s0.commands_dropped;
   for (const Bad& k : kinds) {
