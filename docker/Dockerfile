@@ -1,11 +1,44 @@
-# cohelm on Debian 12: the same package list and build as ./cohelm build.
-FROM debian:12
-WORKDIR /opt/cohelm
-COPY deploy/debian-packages.txt deploy/debian-packages.txt
+# cohelm's images, in two stages (tools/containers.sh builds them; README, section Containers).
+#  build:   Debian 12 with the compilers and -dev packages (docker/build-packages.txt); compiles
+#           the services (no tests) and lists the Debian packages that own the shared
+#           libraries the binaries load.
+#  runtime: Debian 12 with only those runtime packages, the binaries and deploy/ (configs,
+#           Cyclone XMLs, scenarios), running as the unprivileged user cohelm (uid 10001).
+# The base image is Debian's own (debootstrap'ed by tools/containers.sh when no registry is
+# reachable, tagged docker.io/library/debian:12). Build with the host's network (apt):
+#   podman build --network host -f docker/Dockerfile -t cohelm:VERSION .
+FROM docker.io/library/debian:12 AS build
+ENV DEBIAN_FRONTEND=noninteractive
+COPY docker/build-packages.txt /tmp/build-packages.txt
 RUN apt-get update \
- && apt-get install -y --no-install-recommends $(sed -e 's/#.*//' deploy/debian-packages.txt) \
+ && apt-get install -y --no-install-recommends $(sed -e 's/#.*//' /tmp/build-packages.txt) \
  && rm -rf /var/lib/apt/lists/*
+WORKDIR /src
 COPY . .
-RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
- && cmake --build build --parallel
+ARG JOBS=2
+# ccache in a build cache mount: a rebuild after a small change recompiles only what changed.
+RUN --mount=type=cache,id=cohelm-ccache,target=/ccache \
+    CCACHE_DIR=/ccache CCACHE_BASEDIR=/src \
+    cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
+      -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null \
+ && CCACHE_DIR=/ccache CCACHE_BASEDIR=/src cmake --build /build --parallel "$JOBS" \
+ && mkdir -p /out/bin \
+ && for b in vehicle_io vision control haptic_console recorder trial cohelm-topic; do \
+      cp /build/bin/$b /out/bin/ && strip /out/bin/$b; done \
+ && sh docker/runtime-packages.sh /out/bin/* >/out/runtime-packages.txt \
+ && cat /out/runtime-packages.txt
+
+FROM docker.io/library/debian:12 AS runtime
+ENV DEBIAN_FRONTEND=noninteractive
+COPY --from=build /out/runtime-packages.txt /tmp/runtime-packages.txt
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends $(cat /tmp/runtime-packages.txt) \
+ && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin \
+ && useradd --system --uid 10001 --home-dir /opt/cohelm --shell /usr/sbin/nologin cohelm
+COPY --from=build /out/bin/ /opt/cohelm/build/bin/
+COPY deploy/ /opt/cohelm/deploy/
 ENV COHELM_SOURCE_DIR=/opt/cohelm
+WORKDIR /opt/cohelm
+USER cohelm
+ARG VERSION=unknown
+LABEL org.opencontainers.image.title="cohelm" org.opencontainers.image.version="$VERSION"

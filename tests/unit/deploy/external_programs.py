@@ -196,9 +196,24 @@ def _shell_words(line: str) -> list[str]:
         return line.split()
 
 
-def scan_shell(text: str, where: str, scan: Scan) -> None:
+def _shell_functions(text: str) -> set[str]:
     functions = set(re.findall(r"(?m)^\s*(?:function\s+)?([A-Za-z_][A-Za-z0-9_]*)\s*\(\)", text))
-    functions |= set(re.findall(r"(?m)^\s*function\s+([A-Za-z_][A-Za-z0-9_]*)", text))
+    return functions | set(re.findall(r"(?m)^\s*function\s+([A-Za-z_][A-Za-z0-9_]*)", text))
+
+
+# source "$ROOT/tools/x.sh" (or . "${DIR}/x.sh"): the functions of x.sh are the script's own too.
+SOURCED = re.compile(r"(?:^|[\s;|&])(?:source|\.)\s+\"?\$\{?[A-Za-z_][A-Za-z0-9_]*\}?/([A-Za-z0-9_./-]+)\"?")
+
+
+def scan_shell(text: str, where: str, scan: Scan, root: str | None = None) -> None:
+    functions = _shell_functions(text)
+    for rel in SOURCED.findall(text) if root else []:
+        for cand in (rel, os.path.join(os.path.dirname(where.split(":")[0]), rel)):
+            path = os.path.normpath(os.path.join(root, cand))
+            if os.path.isfile(path):
+                with open(path, errors="replace") as fh:
+                    functions |= _shell_functions(fh.read())
+                break
     # NAME=/usr/bin/prog (or NAME="${NAME:-/usr/bin/prog}"): "$NAME" in command position is prog
     paths = {m.group(1): m.group(2) for m in re.finditer(
         r"(?m)^\s*(?:export\s+|local\s+|readonly\s+)?([A-Za-z_][A-Za-z0-9_]*)=[\"']?(?:\$\{\1:-)?(/[A-Za-z0-9_./+-]+)", text)}
@@ -367,7 +382,7 @@ def scan_tree(root: str) -> Scan:
             continue
         first = text.split("\n", 1)[0]
         if f.endswith(".sh") or f in ("cohelm", ".ci/run") or re.match(r"#!.*\b(ba|da)?sh\b", first):
-            scan_shell(text, f, scan)
+            scan_shell(text, f, scan, root)
         elif f.endswith(".py") or re.match(r"#!.*python", first):
             scan_python(text, f, scan)
         elif f.endswith((".cpp", ".hpp", ".cc", ".h")):
