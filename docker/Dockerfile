@@ -16,15 +16,19 @@ RUN apt-get update \
 WORKDIR /src
 COPY . .
 ARG JOBS=2
-# ccache in a build cache mount: a rebuild after a small change recompiles only what changed.
-RUN --mount=type=cache,id=cohelm-ccache,target=/ccache \
-    CCACHE_DIR=/ccache CCACHE_BASEDIR=/src \
-    cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
+# ccache: tools/containers.sh mounts a persistent compiler cache at /ccache (podman build -v),
+# so a rebuild after a change recompiles only what changed; the tree is /src/build with
+# base_dir /src, and LANG is fixed (ccache hashes it). Without the mount it compiles from scratch.
+ARG LANG=C.UTF-8
+RUN export CCACHE_DIR=/ccache CCACHE_BASEDIR=/src \
+ && cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
       -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null \
- && CCACHE_DIR=/ccache CCACHE_BASEDIR=/src cmake --build /build --parallel "$JOBS" \
- && mkdir -p /out/bin \
+ && cmake --build build --parallel "$JOBS" \
+      --target vehicle_io vision control haptic_console recorder trial cohelm-topic \
+ && (ccache -s | sed -n '1,6p')
+RUN mkdir -p /out/bin \
  && for b in vehicle_io vision control haptic_console recorder trial cohelm-topic; do \
-      cp /build/bin/$b /out/bin/ && strip /out/bin/$b; done \
+      cp build/bin/$b /out/bin/ && strip /out/bin/$b; done \
  && sh docker/runtime-packages.sh /out/bin/* >/out/runtime-packages.txt \
  && cat /out/runtime-packages.txt
 

@@ -5,7 +5,9 @@
 # stops every process cleanly; writes runs/<stamp>/ (runs/latest points to it) with the logs,
 # the recording, summary.json and report.md with plots and the latency budget (latency.md,
 # latency.json, figures/latency.png); prints the latency table and a summary table.
-#   ./cohelm demo [--display] [--scenario NAME] [--participant N] [--seed S] [--out DIR] [--secure [SECDIR]]
+#   ./cohelm demo [--display] [--scenario NAME] [--participant N] [--seed S] [--out DIR] [--secure [SECDIR]] [--containers]
+# --containers runs every service as its own container of docker/docker-compose.yml (podman,
+# docker-compose; tools/containers_demo.sh), building the images first if needed.
 # --secure runs every process with DDS Security: with the material in SECDIR (made by
 # `./cohelm security init`) or, without SECDIR, with fresh material made in OUT/security.
 set -euo pipefail
@@ -21,6 +23,7 @@ out=""
 modes="MC,CC"
 secure=""
 secdir=""
+containers=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --display) display=(--display) ;;
@@ -32,7 +35,8 @@ while [ $# -gt 0 ]; do
     --secure)
       secure=1
       if [ $# -gt 1 ] && [ "${2#-}" = "$2" ]; then secdir="$2"; shift; fi ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    --containers) containers=1 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     *) echo "demo: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -99,6 +103,10 @@ wait_ready() {
   done
 }
 
+TRIAL=("$BIN/trial")
+# shellcheck source=tools/containers_demo.sh
+[ -z "$containers" ] || source "$ROOT/tools/containers_demo.sh"
+
 echo "demo: scenario $scenario, participant $participant, DDS domain $COHELM_DOMAIN, output $out${secure:+, DDS Security from $COHELM_SECURITY_DIR}"
 start vehicle_io --set "sim.scenario=$scenario"
 start vision
@@ -114,7 +122,7 @@ done
 echo "demo: all services ready; running the trials ($modes)"
 
 trial_rc=0
-"$BIN/trial" live --modes "$modes" --participant "$participant" --seed "$seed" --scenario "$scenario" --out "$out" \
+"${TRIAL[@]}" live --modes "$modes" --participant "$participant" --seed "$seed" --scenario "$scenario" --out "$out" \
   2>&1 | tee "$out/logs/trial.log" || trial_rc=$?
 services_rc=0
 stop_all || services_rc=$?

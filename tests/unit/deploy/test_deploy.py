@@ -122,8 +122,13 @@ class Dockerfile(unittest.TestCase):
         self.assertEqual(lines[0], "*", "whitelist: everything out, then what the build needs")
         allowed = {ln[1:].rstrip("/") for ln in lines if ln.startswith("!")}
         self.assertFalse(allowed & {"build", "runs", ".git", "tests"}, allowed)
-        for needed in ("CMakeLists.txt", "cmake", "common", "idl", "services", "tools", "deploy", "docker"):
+        for needed in ("CMakeLists.txt", "cmake", "common", "idl", "services", "deploy", "tools/topic",
+                       "docker/build-packages.txt"):
             self.assertIn(needed, allowed)
+        # the image tag's hash covers exactly the context and the Dockerfile
+        script = open(os.path.join(ROOT, "tools/containers.sh")).read()
+        hashed = set(re.search(r"(?ms)^CT_CONTEXT=\((.*?)\)", script).group(1).split())
+        self.assertEqual(hashed, allowed | {"docker/Dockerfile"})
 
 
 def read_names(rel: str) -> list[str]:
