@@ -22,6 +22,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import threading
 import time
 import unittest
 from pathlib import Path
@@ -106,7 +107,11 @@ class Image(unittest.TestCase):
         self.assertEqual(rc, 0, out)
         user, version = out.split()
         self.assertEqual(user, "cohelm")
-        self.assertEqual(tag, f"localhost/cohelm:{version}")
+        # tagged with this tree's version; the label keeps the version it was built at (the
+        # same build context: a later commit that changed none of its files reuses the image)
+        rc, want = sh(["git", "-C", str(ROOT), "describe", "--tags", "--always", "--dirty"])
+        self.assertEqual(tag, f"localhost/cohelm:{want.strip()}")
+        self.assertNotEqual(version, "unknown")
 
 
 class Demo(unittest.TestCase):
@@ -213,8 +218,13 @@ class Restart(unittest.TestCase):
                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                  env=env(COHELM_DOMAIN="81", COHELM_SOURCE_DIR=str(ROOT)))
         self.addCleanup(lambda: trial.poll() is None and trial.kill())
-        time.sleep(12)  # about a third of the trial (s_curve CC takes 30-40 s)
+        lines = []
+        reader = threading.Thread(target=lambda: lines.extend(iter(trial.stdout.readline, "")), daemon=True)
+        reader.start()
+        self.wait("the CC trial started", lambda: any("): started" in ln for ln in lines), 90)
+        time.sleep(6)  # about a third of the trial (s_curve CC takes 18-20 s to the goal)
         self.assertIsNone(trial.poll(), "the trial ended before the kill")
+        self.assertFalse(any("goal in" in ln for ln in lines), "the trial reached the goal before the kill")
         running, pid, restarts = self.state("control")
         self.assertTrue(running)
         os.kill(pid, 9)  # a crash of the process inside the container
@@ -224,7 +234,9 @@ class Restart(unittest.TestCase):
         ready = self.wait("control ready again", lambda: self.log("control").count("] ready") >= 2, 60)
         print(f"control SIGKILLed: running again after {back:.1f} s, ready {time.monotonic() - t_kill:.1f} s after "
               f"the kill (restart count {self.state('control')[2]})", flush=True)
-        out, _ = trial.communicate(timeout=240)
+        trial.wait(timeout=240)
+        reader.join(timeout=10)
+        out = "".join(lines)
         print(out[-1500:], flush=True)
         self.assertEqual(trial.returncode, 0, out[-2000:])
         cc = json.loads((Path(tmp) / "summary.json").read_text())[0]
