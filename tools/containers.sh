@@ -112,7 +112,9 @@ ct_api_start() {
   [ -z "$CT_API_PID" ] || return 0
   if [ -n "${COHELM_CONTAINERS_KEEP_API:-}" ] && [ -n "${DOCKER_HOST:-}" ]; then return 0; fi
   CT_API_DIR="$(mktemp -d /tmp/cohelm-podman-api.XXXXXX)"
-  podman system service --time=0 "unix://$CT_API_DIR/podman.sock" >"$CT_API_DIR/service.log" 2>&1 &
+  # In a session of its own: Ctrl-C in the terminal must not end it before the containers
+  # are stopped through it (ct_api_stop ends it).
+  setsid podman system service --time=0 "unix://$CT_API_DIR/podman.sock" >"$CT_API_DIR/service.log" 2>&1 &
   CT_API_PID=$!
   export DOCKER_HOST="unix://$CT_API_DIR/podman.sock"
   local i

@@ -8,6 +8,8 @@ Debian's docker-compose 1.29 through podman's Docker API, the images of docker/D
   container (vehicle_io, vision, control, haptic_console, recorder; the trial runner a one-shot
   container), the run folder as the plain demo writes it, every container stopped with exit 0,
   and nothing of the compose project left afterwards (containers, pods, networks, API service).
+- Interrupt: Ctrl-C (SIGINT to the demo's process group) while the trial runs: exit 130 and
+  nothing left.
 - Restart: vehicle_io, vision, control and haptic_console in four containers, the trial runner
   on the host over loopback; control's process is SIGKILLed mid-trial (a crash, not a `stop`):
   compose's restart policy (on-failure, applied by podman) brings the container back, control
@@ -64,7 +66,7 @@ def podman(*args, timeout=60):
 
 
 def image() -> str:
-    rc, out = sh([TOOL, "image"], timeout=3000, env=env(), cwd=ROOT)
+    rc, out = sh([TOOL, "image"], timeout=3500, env=env(), cwd=ROOT)
     if rc != 0:
         raise AssertionError(f"tools/containers.sh image failed:\n{out[-3000:]}")
     return out.strip().splitlines()[-1]
@@ -165,6 +167,40 @@ class Demo(unittest.TestCase):
     def test_nothing_is_left_running(self):
         self.assertEqual(leftovers(self.PROJECT), "")
         self.assertEqual(api_services() - self.api_before, set(), "a podman API service was left running")
+
+
+class Interrupt(unittest.TestCase):
+    """Ctrl-C on `demo --containers` once the services run: every container stopped and
+    removed, the API service gone, exit 130 (as the plain demo)."""
+    PROJECT = "cohelmit82"
+
+    def test_ctrl_c_leaves_nothing_behind(self):
+        prerequisites()
+        api_before = api_services()
+        tmp = tempfile.TemporaryDirectory(prefix="cohelm_containers_int_")
+        self.addCleanup(tmp.cleanup)
+        demo = subprocess.Popen([str(ROOT / "tools" / "demo.sh"), "--containers", "--scenario", "s_curve", "--modes",
+                                 "CC", "--out", tmp.name], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True, start_new_session=True,
+                                env=env(COHELM_DOMAIN="82", COHELM_PROJECT=self.PROJECT, MPLBACKEND="Agg"))
+        self.addCleanup(lambda: demo.poll() is None and demo.kill())
+        lines = []
+        reader = threading.Thread(target=lambda: lines.extend(iter(demo.stdout.readline, "")), daemon=True)
+        reader.start()
+        t0 = time.monotonic()
+        while not any("running the trials" in ln for ln in lines):
+            self.assertIsNone(demo.poll(), "".join(lines)[-2000:])
+            self.assertLess(time.monotonic() - t0, 300, "".join(lines)[-2000:])
+            time.sleep(0.2)
+        time.sleep(3)
+        running = leftovers(self.PROJECT)
+        self.assertIn("vehicle_io", running)
+        os.killpg(demo.pid, 2)  # Ctrl-C in the terminal: SIGINT to the foreground group
+        rc = demo.wait(timeout=120)
+        reader.join(timeout=10)
+        self.assertEqual(rc, 130, "".join(lines)[-2000:])
+        self.assertEqual(leftovers(self.PROJECT), "")
+        self.assertEqual(api_services() - api_before, set(), "a podman API service was left running")
 
 
 class Restart(unittest.TestCase):
