@@ -1,5 +1,6 @@
 add_subdirectory(vehicle_io)
 add_subdirectory(vision)
+add_subdirectory(camera_source)
 add_subdirectory(control)
 add_subdirectory(haptic_console)
 add_subdirectory(recorder)

@@ -6,6 +6,10 @@
 # the recording, summary.json and report.md with plots and the latency budget (latency.md,
 # latency.json, figures/latency.png); prints the latency table and a summary table.
 #   ./cohelm demo [--display] [--scenario NAME] [--participant N] [--seed S] [--out DIR] [--secure [SECDIR]]
+#                 [--backend sim|mavlink]
+# --backend mavlink flies the simulator through the real vehicle interfaces: ardusub_sim (the
+# ArduSub stand-in) speaks MAVLink to vehicle_io --backend mavlink and streams its camera as
+# H.264 RTP to camera_source, which feeds vision (README: "Running on a real vehicle").
 # --secure runs every process with DDS Security: with the material in SECDIR (made by
 # `./cohelm security init`) or, without SECDIR, with fresh material made in OUT/security.
 set -euo pipefail
@@ -21,6 +25,7 @@ out=""
 modes="MC,CC"
 secure=""
 secdir=""
+backend=sim
 while [ $# -gt 0 ]; do
   case "$1" in
     --display) display=(--display) ;;
@@ -32,11 +37,17 @@ while [ $# -gt 0 ]; do
     --secure)
       secure=1
       if [ $# -gt 1 ] && [ "${2#-}" = "$2" ]; then secdir="$2"; shift; fi ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    --backend) backend="$2"; shift
+      [ "$backend" = sim ] || [ "$backend" = mavlink ] || { echo "demo: --backend sim or mavlink" >&2; exit 2; } ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "demo: unknown option $1" >&2; exit 2 ;;
   esac
   shift
 done
+
+if [ "$backend" = mavlink ] && [ -n "$secure" ]; then
+  echo "demo: --secure with --backend mavlink is not supported (ardusub_sim's simulator bus has no identity)" >&2; exit 2
+fi
 
 export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$ROOT/deploy/cyclonedds/loopback.xml}"
 export COHELM_SOURCE_DIR="$ROOT"
@@ -90,7 +101,7 @@ trap 'stop_all >/dev/null 2>&1 || true; exit 130' INT TERM
 
 wait_ready() {
   local name="$1" t=0
-  until grep -q '\] ready' "$out/logs/$name.log" 2>/dev/null; do
+  until grep -qE '\] ready|^\[ardusub_sim\] [0-9.]+ ready' "$out/logs/$name.log" 2>/dev/null; do
     if ! kill -0 "${pid[$name]}" 2>/dev/null; then
       echo "demo: $name died during start-up:" >&2; tail -n 30 "$out/logs/$name.log" >&2; return 1
     fi
@@ -99,12 +110,22 @@ wait_ready() {
   done
 }
 
-echo "demo: scenario $scenario, participant $participant, DDS domain $COHELM_DOMAIN, output $out${secure:+, DDS Security from $COHELM_SECURITY_DIR}"
-start vehicle_io --set "sim.scenario=$scenario"
+echo "demo: backend $backend, scenario $scenario, participant $participant, DDS domain $COHELM_DOMAIN, output $out${secure:+, DDS Security from $COHELM_SECURITY_DIR}"
+if [ "$backend" = mavlink ]; then
+  # The vehicle behind MAVLink and H.264 (ports of this demo's own, off BlueOS's 14550/5600
+  # so that two demos or a real vehicle's link do not collide).
+  mav_port=$((14600 + COHELM_DOMAIN % 100)); video_port=$((5700 + COHELM_DOMAIN % 100))
+  echo "demo: backend mavlink: ardusub_sim -> MAVLink 127.0.0.1:$mav_port -> vehicle_io; H.264 RTP :$video_port -> camera_source"
+  start ardusub_sim --gcs "127.0.0.1:$mav_port" --scenario "$scenario" --video-port "$video_port" --bus
+  start vehicle_io --backend mavlink --set "sim.scenario=$scenario" --set mavlink.host=127.0.0.1 --set "mavlink.port=$mav_port"
+  start camera_source --set "stream.port=$video_port" --set camera.calibration=ardusub_sim
+else
+  start vehicle_io --set "sim.scenario=$scenario"
+fi
 start vision
 start control
 start haptic_console --device sim "${display[@]}"
-start recorder --out "$out/recording" --meta "scenario=$scenario" --meta "participant=$participant" --meta "seed=$seed" \
+start recorder --out "$out/recording" --meta "backend=$backend" --meta "scenario=$scenario" --meta "participant=$participant" --meta "seed=$seed" \
   --meta-config "vehicle_io=$ROOT/deploy/config/vehicle_io.yaml" --meta-config "vision=$ROOT/deploy/config/vision.yaml" \
   --meta-config "control=$ROOT/deploy/config/control.yaml" \
   --meta-config "haptic_console=$ROOT/deploy/config/haptic_console.yaml"

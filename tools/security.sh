@@ -22,10 +22,10 @@
 set -euo pipefail
 umask 077
 
-ROLES=(vehicle_io vision control haptic_console recorder trial cohelm-topic)
+ROLES=(vehicle_io vision control haptic_console recorder trial cohelm-topic camera_source)
 ORG=cohelm
 # Every topic of common/dds/topics.hpp (DESIGN.md section 3).
-TOPICS=(camera/image camera/feedback vehicle/state vision/path operator/input control/command
+TOPICS=(camera/image camera/feedback camera/status vehicle/state vision/path operator/input control/command
   control/guidance control/status sim/truth mission/path trial/event)
 
 die() { echo "security: $*" >&2; exit 2; }
@@ -36,6 +36,7 @@ publishes() {
   case "$1" in
     vehicle_io) echo "vehicle/state camera/image sim/truth mission/path" ;;
     vision) echo "vision/path camera/feedback" ;;
+    camera_source) echo "camera/image camera/status" ;;  # the H.264 stream's receiver, on the surface
     control) echo "control/command control/guidance control/status" ;;
     haptic_console) echo "operator/input trial/event" ;;
     recorder) echo "" ;;
@@ -47,6 +48,7 @@ subscribes() {
   case "$1" in
     vehicle_io) echo "control/command trial/event camera/feedback" ;;
     vision) echo "camera/image vehicle/state mission/path trial/event" ;;
+    camera_source) echo "" ;;
     control) echo "operator/input vision/path vehicle/state mission/path trial/event" ;;
     haptic_console) echo "control/guidance control/status trial/event sim/truth mission/path camera/image vision/path vehicle/state" ;;
     recorder | cohelm-topic) echo "${TOPICS[*]}" ;;

@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -230,6 +232,33 @@ std::string markdown_table(const Binder& b) {
        << " |\n";
   }
   return os.str();
+}
+
+std::string find_deploy_file(const std::string& subdir, const std::string& name_or_path,
+                             std::string& searched) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> names{name_or_path};
+  if (!fs::path(name_or_path).has_extension()) names.insert(names.begin(), fs::path(name_or_path + ".yaml"));
+
+  std::vector<fs::path> bases{fs::path()};
+  if (!fs::path(name_or_path).is_absolute()) {
+    if (const char* src = std::getenv("COHELM_SOURCE_DIR"); src != nullptr && *src != '\0') {
+      bases.push_back(fs::path(src) / "deploy" / subdir);
+    }
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) bases.push_back(exe.parent_path() / ".." / ".." / "deploy" / subdir);
+  }
+  searched.clear();
+  for (const fs::path& base : bases) {
+    for (const fs::path& n : names) {
+      const fs::path cand = (base / n).lexically_normal();
+      std::error_code ec;
+      if (fs::is_regular_file(cand, ec)) return cand.string();
+      searched += (searched.empty() ? "" : ", ") + cand.string();
+    }
+  }
+  return {};
 }
 
 }  // namespace cohelm::config

@@ -85,4 +85,12 @@ Config load(const std::string& file, const std::vector<std::string>& sets,
   return cfg;
 }
 
+/// Finds a file shipped under deploy/<subdir>/ (scenarios, camera calibrations): name_or_path
+/// as given (relative to the working directory, or absolute), then, unless absolute,
+/// $COHELM_SOURCE_DIR/deploy/<subdir>/ and <executable>/../../deploy/<subdir>/; a name
+/// without extension is tried with ".yaml" first. Empty when none exists; `searched` then
+/// lists every candidate (comma-separated).
+std::string find_deploy_file(const std::string& subdir, const std::string& name_or_path,
+                             std::string& searched);
+
 }  // namespace cohelm::config

@@ -7,9 +7,10 @@
 namespace cohelm::dds::topics {
 namespace {
 
-constexpr std::array<Info, 11> kAll{{
+constexpr std::array<Info, 12> kAll{{
     {kCameraImage, "cohelm::camera::CameraImage", Profile::Sensor},
     {kCameraFeedback, "cohelm::camera::CameraFeedback", Profile::Sensor},
+    {kCameraStatus, "cohelm::camera::CameraStatus", Profile::Latched},
     {kVehicleState, "cohelm::vehicle::VehicleState", Profile::Sensor},
     {kVisionPath, "cohelm::perception::PathObservation", Profile::Command},
     {kOperatorInput, "cohelm::input::OperatorInput", Profile::Command},
@@ -38,6 +39,7 @@ const Info* find(std::string_view name) {
 std::string configured(const Names& n, std::string_view d) {
   if (d == kCameraImage) return n.camera_image;
   if (d == kCameraFeedback) return n.camera_feedback;
+  if (d == kCameraStatus) return n.camera_status;
   if (d == kVehicleState) return n.vehicle_state;
   if (d == kVisionPath) return n.vision_path;
   if (d == kOperatorInput) return n.operator_input;
@@ -54,6 +56,7 @@ void describe(config::Binder& b, Names& n) {
   const char* doc = "DDS topic name";
   b.text("topics.camera_image", n.camera_image, doc);
   b.text("topics.camera_feedback", n.camera_feedback, doc);
+  b.text("topics.camera_status", n.camera_status, doc);
   b.text("topics.vehicle_state", n.vehicle_state, doc);
   b.text("topics.vision_path", n.vision_path, doc);
   b.text("topics.operator_input", n.operator_input, doc);

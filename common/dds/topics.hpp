@@ -15,6 +15,7 @@ namespace cohelm::dds::topics {
 
 inline constexpr std::string_view kCameraImage = "camera/image";
 inline constexpr std::string_view kCameraFeedback = "camera/feedback";
+inline constexpr std::string_view kCameraStatus = "camera/status";
 inline constexpr std::string_view kVehicleState = "vehicle/state";
 inline constexpr std::string_view kVisionPath = "vision/path";
 inline constexpr std::string_view kOperatorInput = "operator/input";
@@ -29,6 +30,7 @@ inline constexpr std::string_view kTrialEvent = "trial/event";
 struct Names {
   std::string camera_image{kCameraImage};
   std::string camera_feedback{kCameraFeedback};
+  std::string camera_status{kCameraStatus};
   std::string vehicle_state{kVehicleState};
   std::string vision_path{kVisionPath};
   std::string operator_input{kOperatorInput};

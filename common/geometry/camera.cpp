@@ -37,4 +37,17 @@ Vec2 unproject_world(const CameraModel& cam, const Pose2& q, Pixel px, double h_
   return body_to_world(q, unproject_body(cam, px, h_m));
 }
 
+std::uint32_t intrinsics_id(const CameraModel& m) {
+  std::uint32_t h = 2166136261u;
+  auto mix = [&](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 16777619u;
+  };
+  const double d[] = {m.fx_px, m.fy_px, m.cx_px, m.cy_px, m.offset_body_m.x, m.offset_body_m.y};
+  mix(&m.width_px, sizeof m.width_px);
+  mix(&m.height_px, sizeof m.height_px);
+  mix(d, sizeof d);
+  return h == 0 ? 1 : h;
+}
+
 }  // namespace cohelm::geometry

@@ -1,6 +1,8 @@
 // The pinhole model of the upward-looking camera (frames.hpp). Value type.
 #pragma once
 
+#include <cstdint>
+
 #include "common/geometry/se2.hpp"
 
 namespace cohelm::geometry {
@@ -36,5 +38,9 @@ Vec2 unproject_body(const CameraModel& cam, Pixel px, double h_m);
 Pixel project_world(const CameraModel& cam, const Pose2& q, Vec2 p_world, double h_m);
 /// Pixel -> world surface point.
 Vec2 unproject_world(const CameraModel& cam, const Pose2& q, Pixel px, double h_m);
+
+/// Identifies the intrinsics and offsets of a camera (FNV-1a over their bytes; never 0), so
+/// that a receiver can cache what it derives from them (CameraImage.intrinsics_id).
+std::uint32_t intrinsics_id(const CameraModel& m);
 
 }  // namespace cohelm::geometry

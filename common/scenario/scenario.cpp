@@ -1,5 +1,7 @@
 #include "common/scenario/scenario.hpp"
 
+#include "common/config/config.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -70,30 +72,10 @@ Scenario load_scenario(const std::string& yaml_path) {
 }
 
 std::string find_scenario(const std::string& name_or_path) {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> names{name_or_path};
-  if (!fs::path(name_or_path).has_extension()) names.insert(names.begin(), fs::path(name_or_path + ".yaml"));
-
-  std::vector<fs::path> bases{fs::path()};
-  if (!fs::path(name_or_path).is_absolute()) {
-    if (const char* src = std::getenv("COHELM_SOURCE_DIR"); src != nullptr && *src != '\0') {
-      bases.push_back(fs::path(src) / "deploy" / "scenarios");
-    }
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) bases.push_back(exe.parent_path() / ".." / ".." / "deploy" / "scenarios");
-  }
-
   std::string searched;
-  for (const fs::path& base : bases) {
-    for (const fs::path& n : names) {
-      const fs::path cand = (base / n).lexically_normal();
-      std::error_code ec;
-      if (fs::is_regular_file(cand, ec)) return cand.string();
-      searched += (searched.empty() ? "" : ", ") + cand.string();
-    }
-  }
-  throw ScenarioError(name_or_path, "", "no such scenario (searched: " + searched + ")");
+  std::string found = config::find_deploy_file("scenarios", name_or_path, searched);
+  if (found.empty()) throw ScenarioError(name_or_path, "", "no such scenario (searched: " + searched + ")");
+  return found;
 }
 
 }  // namespace cohelm::scenario

@@ -60,6 +60,7 @@ dds:
 topics:
   camera_image: "camera/image"  # any text; DDS topic name
   camera_feedback: "camera/feedback"  # any text; DDS topic name
+  camera_status: "camera/status"  # any text; DDS topic name
   vehicle_state: "vehicle/state"  # any text; DDS topic name
   vision_path: "vision/path"  # any text; DDS topic name
   operator_input: "operator/input"  # any text; DDS topic name

@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- The surface (topside) machine: vision, control, haptic console, recorder, trial.
+<!-- The surface (topside) machine: camera_source (the H.264 camera, with the mavlink backend), vision,
+     control, haptic console, recorder, trial.
      Unicast discovery to the vehicle (BlueROV2 default companion address) and to local peers. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">

@@ -15,4 +15,7 @@ cohelm_library(vehicle_io_node SOURCES vehicle_io_node.cpp
   PUBLIC_LIBS vehicle_io_backends vehicle_io_video_core cohelm_runtime cohelm_dds cohelm_config)
 cohelm_executable(vehicle_io SOURCES main.cpp LIBS vehicle_io_node)
 # The ArduSub stand-in: the simulator behind MAVLink on UDP (tests and the mavlink demo).
-cohelm_executable(ardusub_sim SOURCES ardusub_sim_main.cpp LIBS vehicle_io_ardusub_sim_core CLI11::CLI11)
+# With --scenario it renders its camera and streams it as H.264 RTP (ardusub_sim_video) and,
+# with --bus, publishes sim/truth and takes trial resets over DDS (ardusub_sim_bus).
+cohelm_executable(ardusub_sim SOURCES ardusub_sim_main.cpp ardusub_sim_video.cpp ardusub_sim_bus.cpp
+  LIBS vehicle_io_ardusub_sim_core vehicle_io_render_core cohelm_scenario cohelm_dds CLI11::CLI11 opencv_videoio)

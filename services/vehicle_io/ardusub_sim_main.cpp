@@ -5,6 +5,11 @@
 // It needs no DDS: it is the vehicle. Stops on SIGINT / SIGTERM (exit 0); bad options
 // exit 2.
 //   ardusub_sim --gcs 127.0.0.1:14550 [--port 0] [--rate-hz 100] [--start-depth 0.8]
+// With --scenario NAME it starts at the scenario's start pose and can also
+//   --video-port P   stream its rendered camera as H.264 RTP to --video-host:P, as BlueOS does
+//                    (ardusub_sim_video.hpp; --video-* options)
+//   --bus            publish sim/truth and take trial/event resets on DDS (ardusub_sim_bus.hpp),
+//                    the simulator's privileges a real vehicle lacks, for the demo
 #include <arpa/inet.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -17,9 +22,15 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "common/dds/typed.hpp"
+#include "common/scenario/scenario.hpp"
+#include "services/vehicle_io/ardusub_sim_bus.hpp"
+#include "services/vehicle_io/ardusub_sim_video.hpp"
 #include "services/vehicle_io/core/ardusub_sim/stand_in.hpp"
 
 namespace {
@@ -66,11 +77,45 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", rate_hz, "simulation and telemetry loop, Hz")->check(CLI::Range(20.0, 1000.0));
   app.add_option("--start-depth", p.start_depth_m, "start depth, m")->check(CLI::Range(0.0, 10.0));
   app.add_option("--pilot-timeout", p.pilot_timeout_s, "FS_PILOT_TIMEOUT, s")->check(CLI::Range(0.1, 60.0));
+  std::string scenario_name;
+  cohelm::vehicle_io::StandInVideoParams vp;
+  int video_port = 0;
+  bool bus = false;
+  std::optional<int> domain;
+  app.add_option("--scenario", scenario_name,
+                 "scenario (deploy/scenarios/<name>.yaml or a path): start pose, camera scene");
+  app.add_option("--video-port", video_port, "stream the camera as H.264 RTP to this UDP port (0: no camera)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--video-host", vp.host, "where the camera stream goes (BlueOS: the topside)");
+  app.add_option("--video-width", vp.width_px, "camera width, px")->check(CLI::Range(16, 4096));
+  app.add_option("--video-height", vp.height_px, "camera height, px")->check(CLI::Range(16, 4096));
+  app.add_option("--video-hfov", vp.hfov_deg, "horizontal field of view, deg")
+      ->check(CLI::Range(10.0, 170.0));
+  app.add_option("--video-hz", vp.rate_hz, "frame rate, Hz")->check(CLI::Range(1.0, 60.0));
+  app.add_option("--video-kbit", vp.bitrate_kbit_s, "H.264 bit rate, kbit/s")->check(CLI::Range(100, 50000));
+  app.add_option("--video-keyframe-s", vp.keyframe_interval_s, "keyframe (and SPS/PPS) interval, s")
+      ->check(CLI::Range(0.1, 30.0));
+  app.add_flag("--bus", bus,
+               "publish sim/truth and reset on trial/event TRIAL_START over DDS (needs --scenario)");
+  app.add_option("--domain", domain, "DDS domain for --bus (default $COHELM_DOMAIN)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
+  }
+  std::optional<cohelm::scenario::Scenario> sc;
+  if (!scenario_name.empty()) {
+    try {
+      sc = cohelm::scenario::load_scenario(cohelm::scenario::find_scenario(scenario_name));
+    } catch (const cohelm::scenario::ScenarioError& e) {
+      std::fprintf(stderr, "ardusub_sim: --scenario: %s\n", e.what());
+      return 2;
+    }
+    p.start = sc->vehicle_start;
+  } else if (video_port != 0 || bus) {
+    std::fprintf(stderr, "ardusub_sim: --video-port and --bus need --scenario\n");
+    return 2;
   }
   sockaddr_in gcs_addr{};
   {
@@ -99,6 +144,22 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
 
   as::StandIn vehicle(p);
+  std::unique_ptr<cohelm::vehicle_io::StandInVideo> video;
+  std::unique_ptr<cohelm::vehicle_io::StandInBus> sim_bus;
+  try {
+    if (video_port != 0) {
+      vp.port = video_port;
+      vp.mount_height_m = 0.1;
+      video = std::make_unique<cohelm::vehicle_io::StandInVideo>(*sc, vp);
+      video->update(vehicle.body().pose, vehicle.depth_m());
+      log("camera: " + std::to_string(vp.width_px) + "x" + std::to_string(vp.height_px) + " at " +
+          std::to_string(vp.rate_hz) + " Hz, H.264 RTP to " + vp.host + ":" + std::to_string(vp.port));
+    }
+    if (bus) sim_bus = std::make_unique<cohelm::vehicle_io::StandInBus>(domain, *sc);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ardusub_sim: %s\n", e.what());
+    return 2;
+  }
   mav::Encoder enc({p.sysid, p.compid});
   mav::Parser parser;
   sockaddr_in last_sender{};
@@ -151,6 +212,15 @@ int main(int argc, char** argv) {
     vehicle.step(std::min(now - last, 5 * period), now, out);
     last = now;
     send_all();
+    if (sim_bus) {
+      if (sim_bus->trial_started()) {
+        vehicle.reset(p.start);
+        sim_bus->reset();
+        log("trial start: back at the scenario's start");
+      }
+      sim_bus->publish_truth(vehicle, cohelm::dds::now_ns());
+    }
+    if (video) video->update(vehicle.body().pose, vehicle.depth_m());
     if (vehicle.armed() != was_armed) {
       log(vehicle.armed() ? "armed" : "disarmed");
       was_armed = vehicle.armed();
@@ -160,6 +230,9 @@ int main(int argc, char** argv) {
       was_mode = vehicle.mode();
     }
   }
+  if (video) log("camera: " + std::to_string(video->frames()) + " frames streamed");
+  video.reset();
+  sim_bus.reset();
   log("stopping: MANUAL_CONTROL accepted " + std::to_string(vehicle.manual_accepted()) + ", dropped " +
       std::to_string(vehicle.manual_dropped()) + ", parse errors " + std::to_string(parse_errors) +
       ", pilot failsafes " + std::to_string(vehicle.pilot_failsafes()));

@@ -1,5 +1,7 @@
 #include "services/vehicle_io/vehicle_io_node.hpp"
 
+#include "services/vehicle_io/truth_msg.hpp"
+
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -310,21 +312,6 @@ void borrow(T& seq, auto& vec) {
 
 dds::Profile profile_of(std::string_view default_topic) { return dds::topics::find(default_topic)->profile; }
 
-// Identifies the intrinsics a frame was taken with (FNV-1a over their bytes), so that a
-// receiver can cache what it derives from them.
-uint32_t intrinsics_id(const geometry::CameraModel& m) {
-  uint32_t h = 2166136261u;
-  auto mix = [&](const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 16777619u;
-  };
-  const double d[] = {m.fx_px, m.fy_px, m.cx_px, m.cy_px, m.offset_body_m.x, m.offset_body_m.y};
-  mix(&m.width_px, sizeof m.width_px);
-  mix(&m.height_px, sizeof m.height_px);
-  mix(d, sizeof d);
-  return h == 0 ? 1 : h;
-}
-
 /// Publishes at `rate_hz` out of a loop stepping at `step_hz` (rate <= step): a phase
 /// accumulator, so that e.g. 30 of 100 steps publish, evenly spread.
 class Decimator {
@@ -614,26 +601,7 @@ class Node {
   void publish_truth() {
     GroundTruth t;
     if (!be_.truth(t)) return;
-    Truth s{};
-    s.stamp_ns = be_.state().stamp_ns;
-    s.sim_time_s = t.time_s;
-    s.x_m = t.pose.x;
-    s.y_m = t.pose.y;
-    s.theta_rad = t.pose.theta;
-    s.u_m_s = t.u_m_s;
-    s.v_m_s = t.v_m_s;
-    s.r_rad_s = t.r_rad_s;
-    s.s_m = t.s_m;
-    s.e1_m = t.e1_m;
-    s.e2_m = t.e2_m;
-    s.e3_rad = t.e3_rad;
-    s.rho_1_m = t.rho_1_m;
-    s.in_gap = t.in_gap;
-    s.goal_reached = t.goal_reached;
-    s.thrust_n_0 = t.thrust_n[0];
-    s.thrust_n_1 = t.thrust_n[1];
-    s.thrust_n_2 = t.thrust_n[2];
-    s.thrust_n_3 = t.thrust_n[3];
+    const Truth s = to_truth_msg(t, be_.state().stamp_ns);
     truth_w_->write(s);
   }
 
@@ -683,7 +651,7 @@ class Node {
       Image im{};
       im.stamp_ns = f.stamp_ns;
       im.seq = f.seq;
-      im.intrinsics_id = intrinsics_id(f.model);
+      im.intrinsics_id = geometry::intrinsics_id(f.model);
       im.encoding = static_cast<cohelm_camera_Encoding>(f.encoding);
       im.width = static_cast<uint16_t>(f.model.width_px);
       im.height = static_cast<uint16_t>(f.model.height_px);

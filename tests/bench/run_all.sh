@@ -28,5 +28,7 @@ if [ -x "$ROOT/tests/bench/haptic/run.sh" ]; then
 fi
 section "mavlink: vehicle_io --backend mavlink (MANUAL_CONTROL rate and jitter, command latency, CPU)"
 BIN="$BUILD/bin" "$ROOT/tests/bench/mavlink/run.sh" 20 2>&1 | grep -E '^(MANUAL_CONTROL|command|vehicle_io CPU)' || true
+section "camera_source: H.264 RTP receive (CPU of the node and its decoder, frame rate, decoder lag)"
+BIN="$BUILD/bin" "$ROOT/tests/bench/camera_source/run.sh" 20
 section "security: DDS Security cost, plain vs secured (round trip, camera stream, service CPU)"
 "$ROOT/tests/bench/security/run.sh" "$BUILD"

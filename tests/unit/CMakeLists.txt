@@ -1,6 +1,6 @@
 cohelm_test(unit_geometry SOURCES geometry_test.cpp LIBS cohelm_geometry)
 cohelm_test(unit_stickmap SOURCES stickmap_test.cpp LIBS cohelm_stickmap)
-foreach(area config dds control vehicle_io_sim vehicle_io_video vehicle_io_mavlink scenario render vision haptic_console trial recorder analysis deploy)
+foreach(area config dds control camera_source vehicle_io_sim vehicle_io_video vehicle_io_mavlink scenario render vision haptic_console trial recorder analysis deploy)
   add_subdirectory(${area})
 endforeach()
 

@@ -28,8 +28,8 @@ void keys_of(const YAML::Node& n, const std::string& prefix, std::set<std::strin
   }
 }
 
-const std::vector<std::string> kServices{"recorder", "control",        "vehicle_io",
-                                         "vision",   "haptic_console", "trial"};
+const std::vector<std::string> kServices{"recorder",       "control", "vehicle_io",   "vision",
+                                         "haptic_console", "trial",   "camera_source"};
 
 std::string tmp_file(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / name;

@@ -31,6 +31,14 @@ StandIn::StandIn(const StandInParams& p)
       depth_m_(p.start_depth_m),
       sticks_(mav::neutral_sticks(p.sysid)) {}
 
+void StandIn::reset(const geometry::Pose2& pose) {
+  sim::RigidBodyState st;
+  st.pose = pose;
+  model_ = sim::RigidBodyModel(p_.hydro, st);
+  bank_.reset();
+  depth_m_ = p_.start_depth_m;
+}
+
 void StandIn::text(std::vector<StandInOut>& out, std::uint8_t severity, const char* msg) const {
   mav::Statustext t;
   t.severity = severity;

@@ -65,10 +65,16 @@ class StandIn {
   /// Advances the vehicle by dt_s and appends the telemetry and failsafe texts due at now_s.
   void step(double dt_s, double now_s, std::vector<StandInOut>& out);
 
+  /// The simulator's privilege, for trials (a real vehicle cannot be moved): puts the hull at
+  /// rest at `pose` and the start depth; arming, mode, streams and failsafe timers stay.
+  void reset(const geometry::Pose2& pose);
+
   bool armed() const { return armed_; }
   std::uint32_t mode() const { return mode_; }
   const sim::RigidBodyState& body() const { return model_.state(); }
   double depth_m() const { return depth_m_; }
+  const sim::Thrusts& thrusts() const { return bank_.thrust(); }
+  double time_s() const { return time_s_; }  ///< simulated time since start, s
   std::uint64_t manual_accepted() const { return manual_ok_; }
   std::uint64_t manual_dropped() const { return manual_dropped_; }
   std::uint64_t pilot_failsafes() const { return pilot_failsafes_; }
