@@ -137,3 +137,24 @@ TEST(StandIn, ClimbDemandInAltHoldOnly) {
   s.run(1.0, sticks(0, 0, 800));
   EXPECT_NEAR(s.v.depth_m(), 0.8 - 0.3, 0.01);  // (800 - 500) / 500 x 0.5 m/s for 1 s
 }
+
+TEST(StandIn, ResetPutsTheHullAtRestAtThePoseAndKeepsArmingAndMode) {
+  Sub s;
+  s.command(mav::kCmdComponentArmDisarm, 1);
+  s.command(mav::kCmdDoSetMode, 1, 2);  // ALT_HOLD
+  s.run(3.0, sticks(1000, 400, 800));
+  ASSERT_GT(s.v.body().nu.u_m_s, 0.1);
+  ASSERT_GT(std::abs(s.v.depth_m() - 0.8), 0.1);
+  s.v.reset({1.5, -0.25, 0.7});
+  EXPECT_DOUBLE_EQ(s.v.body().pose.x, 1.5);
+  EXPECT_DOUBLE_EQ(s.v.body().pose.y, -0.25);
+  EXPECT_DOUBLE_EQ(s.v.body().pose.theta, 0.7);
+  EXPECT_EQ(s.v.body().nu.u_m_s, 0.0);
+  EXPECT_EQ(s.v.body().nu.r_rad_s, 0.0);
+  EXPECT_DOUBLE_EQ(s.v.depth_m(), 0.8);
+  for (double f : s.v.thrusts()) EXPECT_EQ(f, 0.0);
+  EXPECT_TRUE(s.v.armed());
+  EXPECT_EQ(s.v.mode(), 2u);
+  s.run(0.5, sticks(0, 0));  // neutral sticks: it stays about where it was put
+  EXPECT_NEAR(s.v.body().pose.x, 1.5, 0.01);
+}
