@@ -6,7 +6,7 @@ and every process must stop cleanly.
 The margin is smaller than the sim backend's (it_demo: CC/MC e2 < 0.5): a stock BlueROV2 has
 no velocity control, so vehicle_io sends feed-forward thrust without velocity feedback and
 the hull slips sideways in the turns (the sim backend's velocity PI and Coriolis
-feed-forward hold it). Measured on s_curve, participant 1: CC/MC e2 0.72, e3 0.26 (MC e2
+feed-forward hold it). Measured on s_curve, participant 1, 2 runs: CC/MC e2 0.72 and 0.72, e3 0.26 and 0.26 (MC e2
 0.090 m, CC 0.065 m). Accepted: CC below MC in e2 (what the issue asks) and e3 below 0.6
 (it_demo's bound)."""
 import json
