@@ -129,6 +129,13 @@ display:
   stale_s: 0.5  # [0.05, 10] s; inputs older than this are shown as stale
   path_half_length_m: 0.4  # [0.05, 5] m; half length of the drawn path line
   window_name: "cohelm haptic console"  # any text; window title
+  hud: true  # true or false; draw the HUD (heading, depth, battery, armed, modes, failsafe banner, links, video, recording, assistance, guidance target on the yaw scale) over the video
+  fullscreen: false  # true or false; full-screen window, the video scaled to the screen (display.scale ignored)
+hud:
+  battery_warn_v: 14.8  # [0, 60] V; battery below this is shown as a warning
+  battery_alarm_v: 14  # [0, 60] V; battery below this is an alarm and a banner; at most hud.battery_warn_v
+  video_min_hz: 10  # [0, 60] Hz; video received slower than this is shown as a warning
+  video_latency_warn_s: 0.3  # [0.01, 10] s; video latency (capture stamp to receipt) above this is shown as a warning
 dds:
   command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it
   command_lease_s: 0.5  # [0.05, 30] s; liveliness lease of the command profile: a killed writer is declared not alive after it

@@ -10,7 +10,7 @@ cohelm_library(haptic_console_devices
 # The operator display (OpenCV HighGUI window on its own thread).
 cohelm_library(haptic_console_display
   SOURCES display.cpp
-  PUBLIC_LIBS cohelm_geometry opencv_core Threads::Threads
+  PUBLIC_LIBS haptic_console_core cohelm_geometry opencv_core Threads::Threads
   PRIVATE_LIBS opencv_imgproc opencv_imgcodecs opencv_highgui fmt::fmt)
 
 # The node: threads, DDS I/O, config.

@@ -26,6 +26,7 @@
 #include "common/stickmap/guidance_range.hpp"
 #include "services/haptic_console/core/population.hpp"
 #include "services/haptic_console/core/rng.hpp"
+#include "services/haptic_console/hud_feed.hpp"
 
 namespace cohelm::haptic_console {
 
@@ -236,6 +237,20 @@ void describe(config::Binder& b, Config& c) {
   b.num("display.path_half_length_m", w.path_half_length_m, 0.05, 5.0, "m",
         "half length of the drawn path line");
   b.text("display.window_name", w.window_name, "window title");
+  // The HUD over the video (core/hud.hpp).
+  b.flag("display.hud", w.hud,
+         "draw the HUD (heading, depth, battery, armed, modes, failsafe banner, links, video, "
+         "recording, assistance, guidance target on the yaw scale) over the video");
+  b.flag("display.fullscreen", w.fullscreen,
+         "full-screen window, the video scaled to the screen (display.scale ignored)");
+  HudParams& hp = w.hud_params;
+  b.num("hud.battery_warn_v", hp.battery_warn_v, 0.0, 60.0, "V", "battery below this is shown as a warning");
+  b.num("hud.battery_alarm_v", hp.battery_alarm_v, 0.0, 60.0, "V",
+        "battery below this is an alarm and a banner; at most hud.battery_warn_v");
+  b.num("hud.video_min_hz", hp.video_min_hz, 0.0, 60.0, "Hz",
+        "video received slower than this is shown as a warning");
+  b.num("hud.video_latency_warn_s", hp.video_latency_warn_s, 0.01, 10.0, "s",
+        "video latency (capture stamp to receipt) above this is shown as a warning");
 
   dds::describe(b, c.qos);
   dds::topics::describe(b, c.topics);
@@ -245,14 +260,15 @@ namespace {
 
 // A core constructor's "<component>: <field> must ..." as "<key>: must ...".
 [[noreturn]] void rethrow_as_config(const std::invalid_argument& e) {
-  static const std::array<std::pair<std::string_view, std::string_view>, 7> kPrefix{
+  static const std::array<std::pair<std::string_view, std::string_view>, 8> kPrefix{
       {{"arm", "operator.arm."},
        {"haptic", "haptic."},
        {"sim operator", "operator."},
        {"speed map", "speed."},
        {"stick", "stick."},
        {"yaw map", "yaw."},
-       {"sdl", "sdl."}}};
+       {"sdl", "sdl."},
+       {"hud", "hud."}}};
   const std::string msg = e.what();
   const std::size_t colon = msg.find(": ");
   if (colon != std::string::npos) {
@@ -291,6 +307,9 @@ void validate(const Config& c) {
     if (c.device == "sdl") {
       const SdlDevice sdl(c.sdl, cp.haptic, cp.speed, cp.yaw);
     }
+    HudParams hud = c.disp.hud_params;  // the HUD's stale_s is display.stale_s
+    hud.stale_s = c.disp.stale_s;
+    validate(hud);
   } catch (const std::invalid_argument& e) {
     rethrow_as_config(e);
   }
@@ -778,6 +797,7 @@ class ConsoleNode {
           stickmap::guidance_out_of_range(m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.blend);
       if (!bad.empty()) return drop(Fault::kGuidance, "out-of-range " + std::string(bad), now_s);
       inbox_.guidance = GuidanceSample{t, m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.active, m.blend};
+      hud_seen(model_.hud, HudTopic::kGuidance, t);
     });
     status_r_.take_each([&](const StatusMsg& m, const dds_sample_info_t&) {
       if (!dds::all_finite(m)) return drop(Fault::kStatus, "non-finite field", now_s);
@@ -792,6 +812,7 @@ class ConsoleNode {
       model_.assist_active = m.assist_active;
       model_.reason = enum_name(m.reason, 7);
       model_.blend = m.blend;
+      hud_status(model_.hud, m, now_s);
     });
     trial_r_.take_each([&](const EventMsg& m, const dds_sample_info_t&) {
       if (m.kind == cohelm_mission_EVENT_TRIAL_START) on_trial_start(m, now_s);
@@ -818,6 +839,7 @@ class ConsoleNode {
         model_.e2_m = m.e2_m;
         model_.e3_rad = m.e3_rad;
         model_.rho_1_m = m.rho_1_m;
+        hud_seen(model_.hud, HudTopic::kPath, now_s);
       });
     }
     if (vehicle_r_) {
@@ -826,6 +848,7 @@ class ConsoleNode {
           return drop(Fault::kVehicle, "non-finite field or camera distance <= 0", now_s);
         model_.has_camera_distance = true;
         model_.camera_distance_m = m.camera_distance_m;
+        hud_vehicle(model_.hud, m, now_s);
       });
     }
   }
@@ -850,6 +873,9 @@ class ConsoleNode {
     frame_.seq = m.seq;
     frame_.received_s = now_s;
     feed_.put_frame(frame_);
+    // HUD: the video's rate and latency (capture stamp to receipt, both CLOCK_REALTIME).
+    video_meter_.add(now_s, static_cast<double>(dds::now_ns() - m.stamp_ns) * 1e-9);
+    hud_seen(model_.hud, HudTopic::kCamera, now_s);
   }
 
   void on_map(const MapMsg& m, double now_s) {
@@ -958,6 +984,16 @@ class ConsoleNode {
       model_.armed = o.dev.armed;
       model_.assist_off = o.dev.assist_off;
       model_.mode_request = mode_request_name(o.mode_request);
+      // HUD: the console's own state and the video statistics.
+      model_.hud.phi_y_rad = o.dev.phi_y_rad;
+      model_.hud.phi_d_rad = o.dev.haptic.phi_d_rad;
+      model_.hud.guidance_weight = o.dev.haptic.weight;
+      model_.hud.guidance_fresh = o.dev.haptic.guidance_fresh;
+      model_.hud.phi_max_rad = cfg_.console.yaw.phi_max_rad;
+      model_.hud.device_ok = o.dev.device_ok;
+      model_.hud.input_armed = o.dev.armed;
+      model_.hud.assist_off_held = o.dev.assist_off;
+      model_.hud.video = video_meter_.stats(now_s);
       feed_.put_model(model_);
       if (display_->failed() && !display_failed_logged_) {
         display_failed_logged_ = true;
@@ -1114,6 +1150,7 @@ class ConsoleNode {
   std::unique_ptr<DisplayWindow> display_;
   DisplayModel model_;
   CameraFrame frame_;
+  VideoMeter video_meter_;
   bool display_failed_logged_{false};
 
   runtime::BurstLimiter<Fault> faults_{cfg_.fault_log_quiet_s};

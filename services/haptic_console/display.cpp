@@ -85,7 +85,183 @@ void draw_bar(const DisplayModel& m, cv::Mat& out, int y0, int width) {
   cv::rectangle(out, {xs - 3, y0 + 1}, {xs + 3, y0 + kH - 1}, display_colours::kStick, cv::FILLED);
 }
 
+// ---- the HUD
+
+cv::Scalar level_colour(HudLevel l) {
+  switch (l) {
+    case HudLevel::kOk:
+      return {90, 230, 90};
+    case HudLevel::kInfo:
+      return {240, 240, 240};
+    case HudLevel::kWarn:
+      return {0, 190, 255};
+    case HudLevel::kAlarm:
+      return {70, 70, 255};
+  }
+  return {240, 240, 240};
+}
+
+// Darkens a rectangle so text over video stays readable.
+void shade(cv::Mat& img, cv::Rect r) {
+  r &= cv::Rect(0, 0, img.cols, img.rows);
+  if (r.area() <= 0) return;
+  cv::Mat roi = img(r);
+  roi.convertTo(roi, -1, 0.4, 0.0);
+}
+
+void hud_text(cv::Mat& img, const std::string& s, cv::Point at, double k, const cv::Scalar& c) {
+  cv::putText(img, s, at, kFont, kFontScale * k, c, std::max(1, static_cast<int>(std::lround(k))),
+              cv::LINE_AA);
+}
+
+void draw_heading_tape(const HudView& v, const HudLayout& l, cv::Mat& img) {
+  shade(img, l.heading);
+  const int xc = l.heading.x + l.heading.width / 2;
+  const int y1 = l.heading.y + l.heading.height;
+  if (!v.heading_valid) {
+    hud_text(img, v.heading.text, {xc - static_cast<int>(30 * l.k), y1 - static_cast<int>(10 * l.k)}, l.k,
+             level_colour(v.heading.level));
+    return;
+  }
+  constexpr double kSpanDeg = 60.0;  // each side of the centre
+  const double px_per_deg = (l.heading.width / 2.0) / kSpanDeg;
+  const int first = static_cast<int>(std::ceil((v.heading_deg - kSpanDeg) / 10.0)) * 10;
+  for (int d = first; d <= v.heading_deg + kSpanDeg; d += 10) {
+    const int x = xc + static_cast<int>(std::lround((d - v.heading_deg) * px_per_deg));
+    const int dd = ((d % 360) + 360) % 360;
+    const bool major = dd % 30 == 0;
+    cv::line(img, {x, y1 - 1}, {x, y1 - static_cast<int>((major ? 12 : 6) * l.k)}, kText, 1);
+    if (major) {
+      static const char* kCard[] = {"N", "E", "S", "W"};
+      char b[8];
+      if (dd % 90 == 0) {
+        std::snprintf(b, sizeof b, "%s", kCard[dd / 90]);
+      } else {
+        std::snprintf(b, sizeof b, "%03d", dd);
+      }
+      hud_text(img, b, {x - static_cast<int>(10 * l.k), y1 - static_cast<int>(15 * l.k)}, 0.8 * l.k, kText);
+    }
+  }
+  // The lubber line and the numeric heading.
+  cv::line(img, {xc, l.heading.y}, {xc, y1}, level_colour(v.heading.level), 2);
+  const cv::Rect box(xc - static_cast<int>(34 * l.k), y1, static_cast<int>(68 * l.k),
+                     static_cast<int>(18 * l.k));
+  shade(img, box);
+  hud_text(img, v.heading.text, {box.x + static_cast<int>(4 * l.k), box.y + static_cast<int>(14 * l.k)},
+           0.9 * l.k, level_colour(v.heading.level));
+}
+
+void draw_lines(cv::Mat& img, const cv::Rect& r, double k, const std::vector<const HudItem*>& items) {
+  shade(img, r);
+  const int step = static_cast<int>(std::lround(20 * k));
+  int y = r.y + static_cast<int>(std::lround(15 * k));
+  for (const HudItem* it : items) {
+    hud_text(img, it->text, {r.x + static_cast<int>(6 * k), y}, k, level_colour(it->level));
+    y += step;
+  }
+}
+
+void draw_yaw_scale(const HudView& v, const HudLayout& l, cv::Mat& img) {
+  shade(img, l.yaw);
+  const int yc = l.yaw.y + l.yaw.height / 2;
+  const int xc = yaw_scale_x(l, 0.0);
+  cv::line(img, {l.yaw_x0, yc}, {l.yaw_x1, yc}, kText, 1);
+  for (int i = -4; i <= 4; ++i) {
+    const int x = yaw_scale_x(l, i / 4.0);
+    const int h = static_cast<int>((i == 0 ? 10 : 5) * l.k);
+    cv::line(img, {x, yc - h}, {x, yc + h}, kText, 1);
+  }
+  hud_text(img, "L", {l.yaw_x0 - static_cast<int>(18 * l.k), yc + static_cast<int>(5 * l.k)}, l.k, kText);
+  hud_text(img, "R", {l.yaw_x1 + static_cast<int>(8 * l.k), yc + static_cast<int>(5 * l.k)}, l.k, kText);
+  (void)xc;
+  const int xs = yaw_scale_x(l, v.yaw.stick_pos);
+  const int half_h = l.yaw.height / 2 - 2;
+  if (v.yaw.target_shown) {
+    const int xt = yaw_scale_x(l, v.yaw.target_pos);
+    // A bracket as wide as the on-target tolerance; filled when the stick is in it.
+    const int hw = std::max(4, (l.yaw_x1 - l.yaw_x0) / 40);
+    const cv::Rect tgt(xt - hw, yc - half_h, 2 * hw + 1, 2 * half_h + 1);
+    if (v.yaw.on_target) {
+      cv::rectangle(img, tgt, display_colours::kYawTarget, cv::FILLED);
+    } else {
+      cv::rectangle(img, tgt, display_colours::kYawTarget, std::max(2, static_cast<int>(2 * l.k)));
+      const int dir = xt > xs ? 1 : -1;
+      const int ax = xt - dir * (hw + 4);
+      if (std::abs(ax - xs) > 8)
+        cv::arrowedLine(img, {xs, yc}, {ax, yc}, display_colours::kYawTarget, 2, cv::LINE_8, 0,
+                        std::min(0.5, 12.0 / std::abs(ax - xs)));
+    }
+  }
+  cv::rectangle(img, {xs - 3, yc - half_h + 3}, {xs + 3, yc + half_h - 3}, display_colours::kYawStick,
+                cv::FILLED);
+}
+
+void draw_hud(const HudView& v, cv::Mat& img) {
+  const HudLayout l = hud_layout(img.cols, img.rows);
+  draw_heading_tape(v, l, img);
+  draw_lines(img, l.left, l.k, {&v.depth, &v.battery, &v.armed, &v.flight_mode});
+  std::vector<const HudItem*> right{&v.video, &v.recording};
+  for (const HudItem& it : v.links) right.push_back(&it);
+  draw_lines(img, l.right, l.k, right);
+  if (v.recording.text == "REC") {
+    const int r = static_cast<int>(6 * l.k);
+    cv::circle(img, {l.right.x + l.right.width - 3 * r, l.right.y + static_cast<int>(std::lround(30 * l.k))},
+               r, display_colours::kRecDot, cv::FILLED);
+  }
+  draw_lines(img, l.assistance, l.k, {&v.assistance});
+  draw_yaw_scale(v, l, img);
+  if (v.banner) {
+    const bool alarm = v.banner_item.level == HudLevel::kAlarm;
+    cv::rectangle(img, l.banner, alarm ? display_colours::kBannerAlarm : display_colours::kBannerWarn,
+                  cv::FILLED);
+    const double fs = 1.3 * l.k;
+    int base = 0;
+    const cv::Size ts = cv::getTextSize(v.banner_item.text, kFont, kFontScale * fs, 2, &base);
+    const int x = l.banner.x + std::max(4, (l.banner.width - ts.width) / 2);
+    const int y = l.banner.y + (l.banner.height + ts.height) / 2;
+    cv::putText(img, v.banner_item.text, {x, y}, kFont, kFontScale * fs,
+                alarm ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+    if (v.warnings.size() > 1) {
+      char more[32];
+      std::snprintf(more, sizeof more, "+%zu more", v.warnings.size() - 1);
+      hud_text(img, more,
+               {l.banner.x + l.banner.width - static_cast<int>(80 * l.k), l.banner.y + l.banner.height - 4},
+               0.8 * l.k, alarm ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 0));
+    }
+  }
+}
+
 }  // namespace
+
+HudLayout hud_layout(int view_w, int view_h) {
+  HudLayout l;
+  l.k = std::clamp(view_w / 640.0, 0.5, 3.0);
+  auto s = [&](double v) { return static_cast<int>(std::lround(v * l.k)); };
+  l.heading = {0, 0, view_w, s(36)};
+  l.banner = {0, l.heading.height + s(22), view_w, s(40)};
+  const int top = l.banner.y + l.banner.height + s(6);
+  l.left = {s(6), top, s(190), s(4 * 20 + 4)};
+  l.right = {view_w - s(236), top, s(230), s(7 * 20 + 4)};
+  l.yaw = {s(30), view_h - s(34), view_w - s(60), s(28)};
+  l.assistance = {s(30), l.yaw.y - s(26), view_w - s(60), s(24)};
+  l.yaw_x0 = l.yaw.x + s(24);
+  l.yaw_x1 = l.yaw.x + l.yaw.width - s(24);
+  return l;
+}
+
+int yaw_scale_x(const HudLayout& l, double pos) {
+  const double xc = 0.5 * (l.yaw_x0 + l.yaw_x1);
+  const double half = 0.5 * (l.yaw_x1 - l.yaw_x0);
+  return static_cast<int>(std::lround(xc - std::clamp(pos, -1.0, 1.0) * half));
+}
+
+double fit_scale(const geometry::CameraModel& cam, int w, int h) {
+  const int w0 = cam.width_px > 0 ? cam.width_px : 640;
+  const int h0 = cam.height_px > 0 ? cam.height_px : 480;
+  if (w <= 0 || h <= kPanelHeightPx) return 1.0;
+  return std::clamp(std::min(static_cast<double>(w) / w0, static_cast<double>(h - kPanelHeightPx) / h0), 0.1,
+                    8.0);
+}
 
 std::pair<geometry::Pixel, geometry::Pixel> path_line_pixels(const geometry::CameraModel& cam, double e2_m,
                                                              double e3_rad, double distance_m,
@@ -112,9 +288,25 @@ void render(const DisplayModel& m, const cv::Mat& image_bgr, const geometry::Cam
   } else {
     cv::resize(image_bgr, view, {vw, vh}, 0.0, 0.0, cv::INTER_LINEAR);
   }
-  draw_overlays(m, cam, p, view);
-  if (p.top_down_view) cv::flip(view, view, 1);
-  if (image_bgr.empty()) text(view, "no camera image", 12, 24, kText);
+  // The path and the reference mark go on a layer of their own, laid over the HUD at the end
+  // so that no HUD box hides where the path is.
+  cv::Mat layer(view.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  draw_overlays(m, cam, p, layer);
+  if (p.top_down_view) {
+    cv::flip(view, view, 1);
+    cv::flip(layer, layer, 1);
+  }
+  if (image_bgr.empty()) text(view, "no camera image", vw / 2 - 60, vh / 2 + 40, kText);
+  if (p.hud) {
+    HudInputs hi = m.hud;
+    hi.t_s = m.t_s;
+    HudParams hp = p.hud_params;
+    hp.stale_s = p.stale_s;
+    draw_hud(build_hud(hi, hp), view);
+  }
+  cv::Mat mask;
+  cv::cvtColor(layer, mask, cv::COLOR_BGR2GRAY);
+  layer.copyTo(view, mask);
 
   const int width = std::max(vw, kMinWidthPx);
   out.create(vh + kPanelHeightPx, width, CV_8UC3);
@@ -222,7 +414,13 @@ void DisplayWindow::stop() {
 
 void DisplayWindow::main() {
   try {
-    cv::namedWindow(p_.window_name, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+    DisplayParams p = p_;
+    if (p_.fullscreen) {
+      cv::namedWindow(p_.window_name, cv::WINDOW_NORMAL | cv::WINDOW_GUI_NORMAL);
+      cv::setWindowProperty(p_.window_name, cv::WND_PROP_FULLSCREEN, cv::WINDOW_FULLSCREEN);
+    } else {
+      cv::namedWindow(p_.window_name, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
+    }
     const auto period_ns = static_cast<long long>(std::llround(1e9 / p_.rate_hz));
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
@@ -243,7 +441,12 @@ void DisplayWindow::main() {
         }
       }
       model.image_age_s = image_received_s >= 0.0 ? model.t_s - image_received_s : -1.0;
-      render(model, image, cam, p_, canvas);
+      if (p_.fullscreen) {
+        // Draw at the screen's size (crisp text) rather than letting HighGUI stretch it.
+        const cv::Rect win = cv::getWindowImageRect(p_.window_name);
+        if (win.width > 0 && win.height > 0) p.scale = fit_scale(cam, win.width, win.height);
+      }
+      render(model, image, cam, p, canvas);
       cv::imshow(p_.window_name, canvas);
       cv::waitKey(1);
       drawn_.fetch_add(1, std::memory_order_relaxed);

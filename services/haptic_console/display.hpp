@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "common/geometry/camera.hpp"
+#include "services/haptic_console/core/hud.hpp"
 
 namespace cohelm::haptic_console {
 
@@ -49,15 +50,43 @@ struct DisplayParams {
   double path_half_length_m{0.4};
   /// Window title; default "cohelm haptic console".
   std::string window_name{"cohelm haptic console"};
+  /// Draw the HUD (core/hud.hpp) over the video; default true.
+  bool hud{true};
+  /// Full-screen window, the video scaled to fill the screen (scale is then ignored);
+  /// default false.
+  bool fullscreen{false};
+  /// Thresholds of the HUD's levels (hud.* keys; stale_s is display.stale_s).
+  HudParams hud_params{};
 };
 
 /// Colours of the overlays (BGR), fixed so that tests and people can find them.
 namespace display_colours {
-inline const cv::Scalar kPath{255, 0, 255};       ///< magenta: the detected path
-inline const cv::Scalar kReference{255, 255, 0};  ///< cyan: the reference point
-inline const cv::Scalar kStick{0, 255, 255};      ///< yellow: phi_y on the guidance bar
-inline const cv::Scalar kTarget{0, 255, 0};       ///< green: phi_d on the guidance bar
+inline const cv::Scalar kPath{255, 0, 255};        ///< magenta: the detected path
+inline const cv::Scalar kReference{255, 255, 0};   ///< cyan: the reference point
+inline const cv::Scalar kStick{0, 255, 255};       ///< yellow: phi_y on the guidance bar
+inline const cv::Scalar kTarget{0, 255, 0};        ///< green: phi_d on the guidance bar
+inline const cv::Scalar kBannerAlarm{0, 0, 210};   ///< red: the HUD banner at HudLevel::kAlarm
+inline const cv::Scalar kBannerWarn{0, 150, 255};  ///< amber: the HUD banner at HudLevel::kWarn
+inline const cv::Scalar kYawTarget{0, 255, 0};     ///< green: the guidance target on the HUD's yaw scale
+inline const cv::Scalar kYawStick{0, 255, 255};    ///< yellow: the stick on the HUD's yaw scale
+inline const cv::Scalar kRecDot{0, 0, 255};        ///< red: the recording dot
 }  // namespace display_colours
+
+/// Where the HUD draws on the video (view pixels, before the top-down flip; the HUD itself
+/// is drawn after it, so it never mirrors). Depends only on the view's size.
+struct HudLayout {
+  double k{1.0};             ///< text and line scale (1 at 640 px wide)
+  cv::Rect heading;          ///< the heading tape, top
+  cv::Rect banner;           ///< the banner, full width below the tape
+  cv::Rect left;             ///< depth, battery, armed, mode
+  cv::Rect right;            ///< video, recording, link health
+  cv::Rect assistance;       ///< the assistance line above the yaw scale
+  cv::Rect yaw;              ///< the yaw scale, bottom
+  int yaw_x0{0}, yaw_x1{0};  ///< the scale's ends (full travel), px
+};
+HudLayout hud_layout(int view_w, int view_h);
+/// x of a yaw-scale position (HudYawScale: > 0 = stick left = scale left).
+int yaw_scale_x(const HudLayout& l, double pos);
 
 /// One camera frame as received (camera/image).
 struct CameraFrame {
@@ -106,6 +135,7 @@ struct DisplayModel {
   std::string_view mode_request{"-"};
   std::string_view device{"-"};
   double image_age_s{-1.0};  ///< age of the shown image, s (< 0: none); set by the display thread
+  HudInputs hud;             ///< the HUD's inputs (hud.t_s is taken from t_s)
 };
 
 /// The two image points of the detected path line (see the header), in the camera's pixels.
@@ -118,9 +148,12 @@ inline constexpr int kPanelHeightPx = 112;
 
 /// Draws the whole window content into `out` (resized as needed): the image (BGR, may be
 /// empty: a grey placeholder of the camera's size, 640 x 480 if unknown) scaled by
-/// p.scale, its overlays, and the panel below it.
+/// p.scale, its overlays, the HUD over it (p.hud), and the panel below it.
 void render(const DisplayModel& m, const cv::Mat& image_bgr, const geometry::CameraModel& cam,
             const DisplayParams& p, cv::Mat& out);
+
+/// The scale at which the video and the panel fit a w x h screen (full screen).
+double fit_scale(const geometry::CameraModel& cam, int w, int h);
 
 /// Decodes a frame into BGR; false (out untouched) when it is malformed.
 bool decode_frame(const CameraFrame& f, cv::Mat& out_bgr);

@@ -10,4 +10,6 @@ cohelm_library(haptic_console_core
     arm.cpp
     sim_operator.cpp
     population.cpp
-  PUBLIC_LIBS cohelm_geometry cohelm_stickmap)
+    hud.cpp
+  PUBLIC_LIBS cohelm_geometry cohelm_stickmap
+  PRIVATE_LIBS fmt::fmt)

@@ -18,6 +18,8 @@
 
 #include "services/haptic_console/display.hpp"
 #include "tests/integration/haptic_console/console_bus.hpp"
+#include "tests/integration/haptic_console/display_bus.hpp"
+#include "tests/integration/haptic_console/xvfb.hpp"
 
 using namespace cohelm;
 using namespace cohelm::testing;
@@ -28,58 +30,6 @@ namespace {
 constexpr double kH = 0.7;
 constexpr double kE2 = 0.1;
 constexpr double kE3 = 0.3;
-
-bool exists(const std::string& p) {
-  struct stat st {};
-  return ::stat(p.c_str(), &st) == 0;
-}
-
-// The harness execs without a PATH search: find the tool.
-std::string which(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path != nullptr ? path : "/usr/bin:/bin";
-  std::size_t i = 0;
-  while (i <= dirs.size()) {
-    const std::size_t j = std::min(dirs.find(':', i), dirs.size());
-    const std::string cand = dirs.substr(i, j - i) + "/" + name;
-    if (::access(cand.c_str(), X_OK) == 0) return cand;
-    i = j + 1;
-  }
-  return name;
-}
-
-// The socket and lock file of X display n (snprintf: GCC 12 warns falsely on string + here).
-std::string x_socket(int n) {
-  char b[64];
-  std::snprintf(b, sizeof b, "/tmp/.X11-unix/X%d", n);
-  return b;
-}
-std::string x_lock(int n) {
-  char b[64];
-  std::snprintf(b, sizeof b, "/tmp/.X%d-lock", n);
-  return b;
-}
-
-// An X server on a free display number of its own.
-struct Xvfb {
-  std::unique_ptr<Process> proc;
-  std::string display;
-  Xvfb() {
-    for (int n = 140 + static_cast<int>(getpid() % 40); n < 240 && !proc; ++n) {
-      if (exists(x_socket(n)) || exists(x_lock(n))) continue;
-      char d[16];
-      std::snprintf(d, sizeof d, ":%d", n);
-      auto p = std::make_unique<Process>("Xvfb", std::vector<std::string>{which("Xvfb"), d, "-screen", "0",
-                                                                          "1024x768x24", "-nolisten", "tcp"});
-      for (int i = 0; i < 100 && p->running() && !exists(x_socket(n)); ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      if (p->running() && exists(x_socket(n))) {
-        proc = std::move(p);
-        display = d;
-      }
-    }
-  }
-};
 
 // A picture with structure (gradient, blobs, fine noise), no overlay colour in it, and a dark
 // tape along the path the observation reports.
@@ -116,117 +66,49 @@ int count_colour(const cv::Mat& img, const cv::Rect& r, const cv::Scalar& c) {
 TEST(HapticConsoleDisplay, TheWindowShowsTheCameraImagePathOverlayAndGuidanceBar) {
   Xvfb x;
   ASSERT_TRUE(x.proc) << "could not start Xvfb";
-  auto console =
-      start_console({"--hand", "none", "--display", "--set", "display.rate_hz=15"}, {"DISPLAY=" + x.display});
+  auto console = start_window_console(x);
   ASSERT_TRUE(console);
-  ASSERT_TRUE(console->wait_for("display window", std::chrono::seconds(5)));
-
-  dds::Participant pp(dds::resolve_domain(std::nullopt));
-  dds::Writer<cohelm_camera_CameraImage> image_w(pp, "camera/image", dds::Profile::Sensor, dds::QosConfig{});
-  dds::Writer<cohelm_perception_PathObservation> path_w(pp, "vision/path", dds::Profile::Command,
-                                                        dds::QosConfig{});
-  dds::Writer<cohelm_control_ControlStatus> status_w(pp, "control/status", dds::Profile::Sensor,
-                                                     dds::QosConfig{});
-  dds::Writer<cohelm_vehicle_VehicleState> vehicle_w(pp, "vehicle/state", dds::Profile::Sensor,
-                                                     dds::QosConfig{});
-  dds::Writer<cohelm_control_HapticGuidance> guidance_w(pp, "control/guidance", dds::Profile::Command,
-                                                        dds::QosConfig{});
-
+  DisplayBus bus;
   const geometry::CameraModel cam = geometry::CameraModel::from_fov(640, 480, 80.0 * geometry::kPi / 180.0);
   const cv::Mat src = camera_picture(cam);
   std::vector<std::uint8_t> jpeg;
-  cv::imencode(".jpg", src, jpeg, {cv::IMWRITE_JPEG_QUALITY, 92});
-  const cv::Mat sent = cv::imdecode(jpeg, cv::IMREAD_COLOR);  // what the console can show
+  const cv::Mat sent = jpeg_of(src, jpeg);  // what the console can show
 
-  // The bus keeps flowing until the screenshot is taken: on a loaded machine `import` can
-  // take longer than the guidance staleness timeout, and a stopped stream would then show
-  // "stale" (found when the suite ran beside four builds).
-  std::atomic<bool> publishing{true};
-  std::uint32_t seq = 0;
-  auto publish_once = [&] {
-    cohelm_camera_CameraImage img{};
-    img.stamp_ns = dds::now_ns();
-    img.seq = ++seq;
-    img.encoding = cohelm_camera_ENCODING_JPEG;
-    img.width = static_cast<std::uint16_t>(cam.width_px);
-    img.height = static_cast<std::uint16_t>(cam.height_px);
-    img.fx_px = cam.fx_px;
-    img.fy_px = cam.fy_px;
-    img.cx_px = cam.cx_px;
-    img.cy_px = cam.cy_px;
-    img.data = {static_cast<std::uint32_t>(jpeg.size()), static_cast<std::uint32_t>(jpeg.size()), jpeg.data(),
-                false};
-    image_w.write(img);
-    cohelm_perception_PathObservation obs{};
-    obs.stamp_ns = dds::now_ns();
-    obs.valid = true;
-    obs.status = cohelm_perception_OBS_OK;
-    obs.e2_m = kE2;
-    obs.e3_rad = kE3;
-    obs.confidence = 1.0;
-    obs.last_tag_id = -1;
-    path_w.write(obs);
-    cohelm_control_ControlStatus st{};
-    st.stamp_ns = dds::now_ns();
-    st.mode = cohelm_control_MODE_CC;
-    st.assist_active = true;
-    st.reason = cohelm_control_ASSIST_ACTIVE;
-    st.blend = 1.0;
-    status_w.write(st);
-    cohelm_vehicle_VehicleState vs{};
-    vs.stamp_ns = dds::now_ns();
-    vs.camera_distance_m = kH;
-    vehicle_w.write(vs);
-    cohelm_control_HapticGuidance g{};
-    g.stamp_ns = dds::now_ns();
-    g.phi_d_rad = -0.2;
-    g.kp_n_rad = 4.0;
-    g.kd_n_s_rad = 0.1;
-    g.active = true;
-    g.blend = 1.0;
-    guidance_w.write(g);
-  };
-  std::thread publisher([&] {
-    while (publishing.load()) {
-      publish_once();
-      std::this_thread::sleep_for(std::chrono::milliseconds(33));
-    }
-  });
-  struct Join {
-    std::atomic<bool>& flag;
-    std::thread& t;
-    ~Join() {
-      flag.store(false);
-      if (t.joinable()) t.join();
-    }
-  } join{publishing, publisher};
+  Repeater publisher(
+      [&] {
+        bus.image(cam, jpeg);
+        cohelm_perception_PathObservation obs{};
+        obs.stamp_ns = dds::now_ns();
+        obs.valid = true;
+        obs.status = cohelm_perception_OBS_OK;
+        obs.e2_m = kE2;
+        obs.e3_rad = kE3;
+        obs.confidence = 1.0;
+        obs.last_tag_id = -1;
+        bus.path_w.write(obs);
+        bus.status(true, cohelm_control_ASSIST_ACTIVE, 1.0);
+        cohelm_vehicle_VehicleState vs{};
+        vs.stamp_ns = dds::now_ns();
+        vs.camera_distance_m = kH;
+        bus.vehicle_w.write(vs);
+        bus.guidance(-0.2, true);
+      },
+      std::chrono::milliseconds(33));
   std::this_thread::sleep_for(std::chrono::seconds(3));
-  const std::string shot =
-      (std::filesystem::temp_directory_path() / ("cohelm_display_" + std::to_string(getpid()) + ".png"))
-          .string();
-  const auto [rc, out] = run("import", {which("import"), "-window", "root", shot}, std::chrono::seconds(20),
-                             {"DISPLAY=" + x.display});
-  ASSERT_EQ(rc, 0) << out;
-  const cv::Mat screen = cv::imread(shot, cv::IMREAD_COLOR);
-  if (std::getenv("COHELM_KEEP_SCREENSHOT") == nullptr) std::filesystem::remove(shot);
-  ASSERT_FALSE(screen.empty());
+  std::string why;
+  const cv::Mat screen = screenshot(x, "display", &why);
+  ASSERT_FALSE(screen.empty()) << why;
 
-  // Where is the camera image? A patch from its upper left (no overlay there) locates it.
-  const cv::Rect patch_r(40, 40, 200, 150);
-  cv::Mat score;
-  cv::matchTemplate(screen, sent(patch_r), score, cv::TM_CCOEFF_NORMED);
+  // Where is the camera image? A patch clear of the HUD's boxes and the overlay locates it.
   double best = 0.0;
-  cv::Point at;
-  cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
-  std::printf("camera image found at (%d, %d) of the screen, match %.4f\n", at.x - patch_r.x,
-              at.y - patch_r.y, best);
+  const cv::Point origin = locate_image(screen, sent, kHudFreePatch, &best);
+  std::printf("camera image found at (%d, %d) of the screen, match %.4f\n", origin.x, origin.y, best);
   ASSERT_GT(best, 0.95) << "the camera image is not on the screen";
-  const cv::Point origin(at.x - patch_r.x, at.y - patch_r.y);
   const cv::Rect shown(origin.x, origin.y, cam.width_px, cam.height_px);
   ASSERT_TRUE((cv::Rect(0, 0, screen.cols, screen.rows) & shown) == shown) << "the image is cut off";
 
   // Same picture: the same statistics away from the overlay, to JPEG precision.
-  const cv::Rect left(0, 0, 200, cam.height_px);  // the path and the reference mark are right of u = 300
+  const cv::Rect left = kHudFreePatch;  // the path and the reference mark are right of u = 300
   cv::Scalar m_src, s_src, m_scr, s_scr;
   cv::meanStdDev(sent(left), m_src, s_src);
   cv::meanStdDev(screen(left + origin), m_scr, s_scr);

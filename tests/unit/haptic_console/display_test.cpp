@@ -103,8 +103,8 @@ TEST(Display, RenderDrawsTheImageThePathAndNothingMirrored) {
   // The reference point is marked at the principal point.
   EXPECT_TRUE(is_colour(out, 319 + 6, 239, display_colours::kReference) ||
               is_colour(out, 320 + 6, 240, display_colours::kReference));
-  // Away from the overlays the image is the source, pixel for pixel.
-  const cv::Rect corner(0, 0, 120, 120);
+  // Away from the overlays (and the HUD's boxes) the image is the source, pixel for pixel.
+  const cv::Rect corner(200, 100, 60, 100);
   EXPECT_EQ(cv::norm(out(corner), src(corner), cv::NORM_INF), 0.0);
 }
 
@@ -123,7 +123,7 @@ TEST(Display, TopDownViewFlipsTheImageAndItsPathButNotThePanel) {
   EXPECT_FALSE(is_colour(out, u, 240, display_colours::kPath));
   cv::Mat flipped;
   cv::flip(src, flipped, 1);
-  const cv::Rect corner(0, 0, 120, 120);
+  const cv::Rect corner(200, 100, 60, 100);
   EXPECT_EQ(cv::norm(out(corner), flipped(corner), cv::NORM_INF), 0.0);
 }
 
