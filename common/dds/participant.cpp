@@ -1,6 +1,7 @@
 #include "common/dds/participant.hpp"
 
 #include <cstdlib>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -26,15 +27,21 @@ dds_domainid_t resolve_domain(std::optional<int> cli_domain) {
   return static_cast<dds_domainid_t>(d);
 }
 
-Participant::Participant(dds_domainid_t domain, const SecurityOptions& security)
+Participant::Participant(dds_domainid_t domain, const SecurityOptions& security,
+                         const std::string& entity_name)
     : domain_(domain), security_(security) {
+  std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)> qos(nullptr, dds_delete_qos);
+  if (!entity_name.empty()) {
+    qos.reset(dds_create_qos());
+    dds_qset_entity_name(qos.get(), entity_name.c_str());
+  }
   if (!security_.enabled()) {
-    e_ = Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant"));
+    e_ = Entity(check(dds_create_participant(domain, qos.get(), nullptr), "dds_create_participant"));
     return;
   }
   domain_e_ = Entity(create_secure_domain(domain, security_));
   const dds_domainid_t id = domain == DDS_DOMAIN_DEFAULT ? 0 : domain;
-  const dds_entity_t pp = dds_create_participant(id, nullptr, nullptr);
+  const dds_entity_t pp = dds_create_participant(id, qos.get(), nullptr);
   if (pp < 0) {
     // The plugins validate the identity (certificate chain, dates, key) and the signed
     // governance and permissions here; Cyclone logs the precise reason.

@@ -22,7 +22,11 @@ dds_domainid_t resolve_domain(std::optional<int> cli_domain);
 /// SecurityError naming the file.
 class Participant {
  public:
-  explicit Participant(dds_domainid_t domain, const SecurityOptions& security = {});
+  /// entity_name (non-empty): the participant's ENTITY_NAME QoS, which discovery carries to
+  /// every other participant (the runtime names each service's participant "cohelm/<service>",
+  /// so that e.g. the console can tell that a recorder is on the bus).
+  explicit Participant(dds_domainid_t domain, const SecurityOptions& security = {},
+                       const std::string& entity_name = {});
   dds_entity_t handle() const { return e_.handle(); }
   dds_domainid_t domain() const { return domain_; }
   const SecurityOptions& security() const { return security_; }

@@ -22,7 +22,7 @@ double mono_s() { return static_cast<double>(mono_ns()) * 1e-9; }
 
 Context::Context(std::string name, dds_domainid_t domain, std::shared_ptr<spdlog::logger> log,
                  const dds::SecurityOptions& security)
-    : name_(std::move(name)), log_(std::move(log)), pp_(domain, security), stop_gc_(pp_) {}
+    : name_(std::move(name)), log_(std::move(log)), pp_(domain, security, "cohelm/" + name_), stop_gc_(pp_) {}
 
 void Context::request_stop() {
   stop_.store(true, std::memory_order_release);

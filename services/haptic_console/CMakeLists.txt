@@ -3,7 +3,7 @@ add_subdirectory(core)
 
 # Devices behind the 1 kHz loop: the simulated stick + operator, and SDL2 joysticks.
 cohelm_library(haptic_console_devices
-  SOURCES devices/sim_device.cpp devices/sdl_device.cpp
+  SOURCES devices/sim_device.cpp devices/sdl_device.cpp devices/sdl_pad.cpp
   PUBLIC_LIBS haptic_console_core Threads::Threads
   PRIVATE_LIBS SDL2::SDL2)
 
@@ -15,7 +15,7 @@ cohelm_library(haptic_console_display
 
 # The node: threads, DDS I/O, config.
 cohelm_library(haptic_console_node
-  SOURCES console_node.cpp
+  SOURCES console_node.cpp peer_watch.cpp
   PUBLIC_LIBS haptic_console_devices haptic_console_display cohelm_runtime cohelm_dds cohelm_config)
 
 cohelm_executable(haptic_console SOURCES main.cpp LIBS haptic_console_node)

@@ -27,6 +27,7 @@
 #include "services/haptic_console/core/population.hpp"
 #include "services/haptic_console/core/rng.hpp"
 #include "services/haptic_console/hud_feed.hpp"
+#include "services/haptic_console/peer_watch.hpp"
 
 namespace cohelm::haptic_console {
 
@@ -630,6 +631,7 @@ class ConsoleNode {
       image_r_.emplace(pp_, cfg.topics.camera_image, profile_of(dds::topics::kCameraImage), cfg.qos);
       path_r_.emplace(pp_, cfg.topics.vision_path, profile_of(dds::topics::kVisionPath), cfg.qos);
       vehicle_r_.emplace(pp_, cfg.topics.vehicle_state, profile_of(dds::topics::kVehicleState), cfg.qos);
+      recorder_watch_.emplace(pp_, "cohelm/recorder");  // HUD: is a recorder on the bus?
     }
     ws_.attach(ctx.stop_condition(), 0);
     dds_attach_t cookie = 1;
@@ -994,6 +996,10 @@ class ConsoleNode {
       model_.hud.input_armed = o.dev.armed;
       model_.hud.assist_off_held = o.dev.assist_off;
       model_.hud.video = video_meter_.stats(now_s);
+      if (recorder_watch_ && now_s >= next_recorder_check_s_) {
+        next_recorder_check_s_ = now_s + 0.5;
+        model_.hud.recording = recorder_watch_->present() ? HudRecording::kOn : HudRecording::kOff;
+      }
       feed_.put_model(model_);
       if (display_->failed() && !display_failed_logged_) {
         display_failed_logged_ = true;
@@ -1151,6 +1157,8 @@ class ConsoleNode {
   DisplayModel model_;
   CameraFrame frame_;
   VideoMeter video_meter_;
+  std::optional<PeerWatch> recorder_watch_;
+  double next_recorder_check_s_{0.0};
   bool display_failed_logged_{false};
 
   runtime::BurstLimiter<Fault> faults_{cfg_.fault_log_quiet_s};

@@ -11,5 +11,6 @@ cohelm_library(haptic_console_core
     sim_operator.cpp
     population.cpp
     hud.cpp
+    buttons.cpp
   PUBLIC_LIBS cohelm_geometry cohelm_stickmap
   PRIVATE_LIBS fmt::fmt)

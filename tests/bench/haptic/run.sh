@@ -71,3 +71,23 @@ measure() {
 
 measure "normal scheduling   "
 measure "SCHED_FIFO prio 80  " --set loop.rt_priority=80
+
+# The same with the operator display at its full rate (30 Hz, HUD on) on an X server of its
+# own: the display draws on its own thread, so the loop's figures should match the first run.
+if command -v Xvfb >/dev/null 2>&1; then
+  n=150
+  while [ -e "/tmp/.X11-unix/X$n" ] || [ -e "/tmp/.X$n-lock" ]; do n=$((n + 1)); done
+  Xvfb ":$n" -screen 0 1280x1024x24 -nolisten tcp >/dev/null 2>&1 &
+  pids+=($!)
+  for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X$n" ] && break; sleep 0.1; done
+  DISPLAY=":$n" measure "display 30 Hz + HUD " --display --set display.rate_hz=30
+  drawn=$(grep -o "display: [0-9]* frames drawn, [0-9]* decode errors, longest draw [0-9.]* ms" "$LOGS/console.log" || true)
+  if [ -n "$drawn" ]; then
+    frames=$(echo "$drawn" | awk '{print $2}')
+    echo "  ($drawn: $(awk -v f="$frames" -v s="$SECS" 'BEGIN { printf "%.1f", f / s }') frames/s over the run)"
+  else
+    echo "  (no display statistics line)"
+  fi
+else
+  echo "display run skipped: no Xvfb"
+fi

@@ -16,4 +16,4 @@ cohelm_test(it_haptic_console_display SOURCES display_test.cpp
 add_dependencies(it_haptic_console_display haptic_console)
 cohelm_test(it_haptic_console_hud SOURCES hud_test.cpp
   LIBS haptic_console_it_bus haptic_console_display opencv_imgproc opencv_imgcodecs DOMAIN 45 TIMEOUT 180)
-add_dependencies(it_haptic_console_hud haptic_console)
+add_dependencies(it_haptic_console_hud haptic_console recorder)

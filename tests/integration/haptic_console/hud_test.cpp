@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <thread>
@@ -61,6 +63,17 @@ TEST(HapticConsoleHud, EachStateShowsWhatThePilotMustSee) {
   ASSERT_TRUE(x.proc) << "could not start Xvfb";
   auto console = start_window_console(x);
   ASSERT_TRUE(console);
+  // A recorder on the bus: the HUD shows REC with its red dot (discovery: its participant's
+  // name), and NOT RECORDING once it has stopped.
+  const std::filesystem::path rec_dir =
+      std::filesystem::temp_directory_path() / ("cohelm_hud_rec_" + std::to_string(getpid()));
+  struct Cleanup {
+    std::filesystem::path dir;
+    ~Cleanup() { std::filesystem::remove_all(dir); }
+  } cleanup{rec_dir};
+  auto recorder = std::make_unique<Process>(
+      "recorder", std::vector<std::string>{bin("recorder"), "--out", rec_dir.string()});
+  ASSERT_TRUE(recorder->wait_ready(std::chrono::seconds(20)));
   DisplayBus bus;
   const geometry::CameraModel cam = geometry::CameraModel::from_fov(640, 480, 80.0 * geometry::kPi / 180.0);
   const cv::Mat src = camera_picture(cam);
@@ -140,6 +153,8 @@ TEST(HapticConsoleHud, EachStateShowsWhatThePilotMustSee) {
     const int got = target_x(screen, l.yaw + o, hw);
     EXPECT_NEAR(got, want, 3) << "the guidance target half right on the yaw scale";
     EXPECT_GT(got, hc::yaw_scale_x(l, 0.0) + o.x + 50) << "right of centre";
+    EXPECT_GT(share_of(screen, l.right + o, hc::display_colours::kRecDot) * (l.right + o).area(), 60)
+        << "the recording dot";
   }
   {
     const auto [screen, o] = shoot(State::kAssistOff, "assist_off");
@@ -167,6 +182,14 @@ TEST(HapticConsoleHud, EachStateShowsWhatThePilotMustSee) {
     EXPECT_LT(share_of(screen, l.banner + o, hc::display_colours::kBannerAlarm), 0.01)
         << "not a failsafe alarm";
     EXPECT_GT(near_colour(screen, l.left + o, amber, 40), 30) << "DISARMED in amber";
+  }
+  recorder->stop();
+  {
+    const auto [screen, o] = shoot(State::kNormal, "not_recording");
+    ASSERT_FALSE(screen.empty());
+    EXPECT_EQ(share_of(screen, l.right + o, hc::display_colours::kRecDot), 0.0) << "no recording dot";
+    const cv::Rect rec_line(l.right.x, l.right.y + 20, l.right.width, 20);
+    EXPECT_GT(near_colour(screen, rec_line + o, amber, 40), 30) << "NOT RECORDING in amber";
   }
   EXPECT_TRUE(console->running());
   console->stop();
