@@ -170,4 +170,38 @@ BENCHMARK(BM_LatestWriteRead);
 
 }  // namespace
 
+// The display thread's drawing of one window (640 x 480 camera image, panel), without and
+// with the HUD (arg 1), and at display.scale 2 (arg 2: a full-screen-sized window): the HUD's
+// cost against the drawing it is added to, and the headroom under the 33 ms of 30 Hz.
+void BM_RenderWindow(benchmark::State& st) {
+  namespace hc = cohelm::haptic_console;
+  const auto cam = cohelm::geometry::CameraModel::from_fov(640, 480, 1.4);
+  cv::Mat img(480, 640, CV_8UC3);
+  cv::randu(img, cv::Scalar(40, 40, 40), cv::Scalar(200, 200, 200));
+  hc::DisplayModel m;
+  m.t_s = 100.0;
+  m.device_ok = true;
+  m.has_path = true;
+  m.path_valid = true;
+  m.path_received_s = 99.99;
+  m.e2_m = 0.05;
+  m.hud.vehicle =
+      hc::HudVehicle{99.98, 1.2, 0.3, true, false, hc::FailsafeReason::kNone, 15.6, true, 0.1, false, 19};
+  m.hud.status = hc::HudStatus{99.99, hc::ControlMode::kCooperative, true, hc::AssistReason::kActive, 1.0};
+  m.hud.video = {true, 99.97, 30.0, 0.08, true};
+  for (auto& r : m.hud.received) r = 99.98;
+  m.hud.guidance_fresh = true;
+  m.hud.guidance_weight = 1.0;
+  m.hud.phi_d_rad = -0.1;
+  hc::DisplayParams p;
+  p.hud = st.range(0) >= 1;
+  p.scale = st.range(0) == 2 ? 2.0 : 1.0;
+  cv::Mat out;
+  for (auto _ : st) {
+    hc::render(m, img, cam, p, out);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_RenderWindow)->Arg(0)->Arg(1)->Arg(2)->ArgName("hud_scale2")->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();

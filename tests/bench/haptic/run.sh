@@ -30,9 +30,10 @@ for s in vehicle_io vision control; do
     running+=("$s")
   fi
 done
-sleep 2
+# Up to 20 s each: on a loaded machine a service can take several seconds to be ready.
 for s in "${running[@]:-}"; do
   [ -n "$s" ] || continue
+  for _ in $(seq 200); do grep -q "\] ready" "$LOGS/$s.log" && break; sleep 0.1; done
   grep -q "\] ready" "$LOGS/$s.log" || { echo "$s did not start:"; cat "$LOGS/$s.log"; exit 1; }
 done
 echo "other services: ${running[*]:-none}; ${SECS} s per run; load average $(cut -d' ' -f1-3 /proc/loadavg)"
