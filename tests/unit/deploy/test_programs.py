@@ -35,8 +35,8 @@ class PackageList(unittest.TestCase):
     def test_the_scan_reaches_every_kind_of_file(self):
         found = {u.program: u.where for u in ep.scan_tree(ROOT).uses}
         expect = {
-            "import": "tests/integration/haptic_console/display_test.cpp",  # C++ which()
-            "Xvfb": "tests/integration/haptic_console/display_test.cpp",
+            "import": "tests/integration/haptic_console/xvfb.hpp",  # C++ which()
+            "Xvfb": "tests/integration/haptic_console/xvfb.hpp",
             "ddsperf": "tests/bench/",  # shell, after &
             "nproc": "cohelm",  # the entry script, inside $( )
             "git": "services/recorder/CMakeLists.txt",  # execute_process
