@@ -130,7 +130,7 @@ display:
   path_half_length_m: 0.4  # [0.05, 5] m; half length of the drawn path line
   window_name: "cohelm haptic console"  # any text; window title
   hud: true  # true or false; draw the HUD (heading, depth, battery, armed, modes, failsafe banner, links, video, recording, assistance, guidance target on the yaw scale) over the video
-  fullscreen: false  # true or false; full-screen window, the video scaled to the screen (display.scale ignored)
+  fullscreen: false  # true or false; ask the window manager for a full-screen window; HighGUI stretches the drawing to it, aspect kept
 hud:
   battery_warn_v: 14.8  # [0, 60] V; battery below this is shown as a warning
   battery_alarm_v: 14  # [0, 60] V; battery below this is an alarm and a banner; at most hud.battery_warn_v

@@ -243,7 +243,7 @@ void describe(config::Binder& b, Config& c) {
          "draw the HUD (heading, depth, battery, armed, modes, failsafe banner, links, video, "
          "recording, assistance, guidance target on the yaw scale) over the video");
   b.flag("display.fullscreen", w.fullscreen,
-         "full-screen window, the video scaled to the screen (display.scale ignored)");
+         "ask the window manager for a full-screen window; HighGUI stretches the drawing to it, aspect kept");
   HudParams& hp = w.hud_params;
   b.num("hud.battery_warn_v", hp.battery_warn_v, 0.0, 60.0, "V", "battery below this is shown as a warning");
   b.num("hud.battery_alarm_v", hp.battery_alarm_v, 0.0, 60.0, "V",

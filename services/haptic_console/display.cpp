@@ -255,14 +255,6 @@ int yaw_scale_x(const HudLayout& l, double pos) {
   return static_cast<int>(std::lround(xc - std::clamp(pos, -1.0, 1.0) * half));
 }
 
-double fit_scale(const geometry::CameraModel& cam, int w, int h) {
-  const int w0 = cam.width_px > 0 ? cam.width_px : 640;
-  const int h0 = cam.height_px > 0 ? cam.height_px : 480;
-  if (w <= 0 || h <= kPanelHeightPx) return 1.0;
-  return std::clamp(std::min(static_cast<double>(w) / w0, static_cast<double>(h - kPanelHeightPx) / h0), 0.1,
-                    8.0);
-}
-
 std::pair<geometry::Pixel, geometry::Pixel> path_line_pixels(const geometry::CameraModel& cam, double e2_m,
                                                              double e3_rad, double distance_m,
                                                              double half_length_m) {
@@ -416,7 +408,10 @@ void DisplayWindow::main() {
   try {
     DisplayParams p = p_;
     if (p_.fullscreen) {
-      cv::namedWindow(p_.window_name, cv::WINDOW_NORMAL | cv::WINDOW_GUI_NORMAL);
+      // HighGUI stretches the drawing (at display.scale) to the screen, aspect kept. Asking
+      // the window's size each frame (cv::getWindowImageRect) to draw at the screen's size
+      // stalled the display thread under Xvfb after a few frames: not done.
+      cv::namedWindow(p_.window_name, cv::WINDOW_NORMAL | cv::WINDOW_KEEPRATIO | cv::WINDOW_GUI_NORMAL);
       cv::setWindowProperty(p_.window_name, cv::WND_PROP_FULLSCREEN, cv::WINDOW_FULLSCREEN);
     } else {
       cv::namedWindow(p_.window_name, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
@@ -441,11 +436,6 @@ void DisplayWindow::main() {
         }
       }
       model.image_age_s = image_received_s >= 0.0 ? model.t_s - image_received_s : -1.0;
-      if (p_.fullscreen) {
-        // Draw at the screen's size (crisp text) rather than letting HighGUI stretch it.
-        const cv::Rect win = cv::getWindowImageRect(p_.window_name);
-        if (win.width > 0 && win.height > 0) p.scale = fit_scale(cam, win.width, win.height);
-      }
       render(model, image, cam, p, canvas);
       cv::imshow(p_.window_name, canvas);
       cv::waitKey(1);

@@ -52,8 +52,8 @@ struct DisplayParams {
   std::string window_name{"cohelm haptic console"};
   /// Draw the HUD (core/hud.hpp) over the video; default true.
   bool hud{true};
-  /// Full-screen window, the video scaled to fill the screen (scale is then ignored);
-  /// default false.
+  /// Full-screen window: asks the window manager for full screen and lets HighGUI stretch
+  /// the drawing (at scale) to it, aspect kept; default false.
   bool fullscreen{false};
   /// Thresholds of the HUD's levels (hud.* keys; stale_s is display.stale_s).
   HudParams hud_params{};
@@ -151,9 +151,6 @@ inline constexpr int kPanelHeightPx = 112;
 /// p.scale, its overlays, the HUD over it (p.hud), and the panel below it.
 void render(const DisplayModel& m, const cv::Mat& image_bgr, const geometry::CameraModel& cam,
             const DisplayParams& p, cv::Mat& out);
-
-/// The scale at which the video and the panel fit a w x h screen (full screen).
-double fit_scale(const geometry::CameraModel& cam, int w, int h);
 
 /// Decodes a frame into BGR; false (out untouched) when it is malformed.
 bool decode_frame(const CameraFrame& f, cv::Mat& out_bgr);

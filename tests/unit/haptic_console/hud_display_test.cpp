@@ -146,11 +146,8 @@ TEST(HudDisplay, HudOffLeavesTheImageAlone) {
   EXPECT_EQ(cv::norm(out(top), picture()(top), cv::NORM_INF), 0.0);
 }
 
-TEST(HudDisplay, FullScreenScalesTheVideoAndTheHud) {
+TEST(HudDisplay, TheHudScalesWithTheVideo) {
   const geometry::CameraModel cam = camera();
-  EXPECT_NEAR(fit_scale(cam, 1920, 1080), (1080.0 - kPanelHeightPx) / 480.0, 1e-12);
-  EXPECT_NEAR(fit_scale(cam, 800, 1200), 800.0 / 640.0, 1e-12);
-  EXPECT_EQ(fit_scale(cam, 0, 0), 1.0);
   DisplayParams p;
   p.scale = 2.0;
   DisplayModel m = normal();
