@@ -221,4 +221,69 @@ PathError path_error(const Path& path, const Pose2& q, std::optional<double> s_h
   return pe;
 }
 
+// --- Reference tracking by continuity (issue 15) -------------------------------------
+
+void validate(const ReferenceTrackerParams& p) {
+  if (!(p.max_distance_m > 0.0 && p.max_distance_m <= 5.0))
+    throw std::invalid_argument("reference tracker: max_distance_m must be in (0, 5] m");
+  if (!(p.window_m > 0.0 && p.window_m <= 5.0))
+    throw std::invalid_argument("reference tracker: window_m must be in (0, 5] m");
+}
+
+ReferenceTracker::ReferenceTracker(const ReferenceTrackerParams& p) : p_(p) { validate(p_); }
+
+void ReferenceTracker::reset() {
+  s_.reset();
+  s_max_.reset();
+}
+
+std::optional<PathError> ReferenceTracker::evaluate(const Path& path, const Pose2& q) const {
+  if (path.empty()) return std::nullopt;
+  const Vec2 pos = q.position();
+  double centre = 0.0;
+  if (s_) {
+    centre = *s_;
+  } else {
+    // (Re-)acquisition: the global closest point, if near enough and not ahead of where
+    // the vehicle has been.
+    const Projection near = path.project(pos, s_max_);
+    if (near.distance_m > p_.max_distance_m) return std::nullopt;
+    if (s_max_ && near.s_m > *s_max_ + p_.window_m) return std::nullopt;
+    centre = near.s_m;
+  }
+  const double lo = std::max(0.0, centre - p_.window_m);
+  const double hi = std::min(path.length(), centre + p_.window_m);
+
+  PathError pe;
+  const Vec2 lateral{-std::sin(q.theta), std::cos(q.theta)};
+  std::optional<double> best_s;
+  for (double s : line_crossings(path, pos, lateral)) {
+    if (s < lo || s > hi) continue;
+    if (norm(path.pose_at(s).position() - pos) > p_.max_distance_m) continue;
+    if (!best_s || std::abs(s - centre) < std::abs(*best_s - centre)) best_s = s;
+  }
+  if (best_s) {
+    const Pose2 ref = path.pose_at(*best_s);
+    pe.proj = {*best_s, ref, path.curvature_at(*best_s), norm(ref.position() - pos),
+               path.segment_at(*best_s)};
+    pe.lateral = true;
+  } else {
+    pe.proj = path.project_window(pos, lo, hi);
+    if (!(pe.proj.distance_m <= p_.max_distance_m)) return std::nullopt;
+  }
+  pe.err = tracking_error(q, pe.proj.ref);
+  return pe;
+}
+
+std::optional<PathError> ReferenceTracker::update(const Path& path, const Pose2& q) {
+  std::optional<PathError> pe = evaluate(path, q);
+  if (pe) {
+    s_ = pe->proj.s_m;
+    s_max_ = s_max_ ? std::max(*s_max_, *s_) : *s_;
+  } else {
+    s_.reset();
+  }
+  return pe;
+}
+
 }  // namespace cohelm::geometry

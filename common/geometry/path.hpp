@@ -87,4 +87,46 @@ PathError path_error(const Path& path, const Pose2& q, std::optional<double> s_h
 /// All arc lengths where the line through p with direction dir (unit) crosses the path.
 std::vector<double> line_crossings(const Path& path, Vec2 p, Vec2 dir);
 
+// --- Reference tracking by continuity (issue 15) -------------------------------------
+// path_error() is stateless: from a pose beside the path it may pick a lateral-axis
+// crossing with a far leg (up to max_lateral_m away, e.g. the U's last leg seen from its
+// start), and s jumps. A ReferenceTracker follows the reference point along the path
+// instead: each update looks only within window_m of the previous s, takes there the
+// lateral-axis crossing nearest in s to the previous s (e1 = 0, the paper's reference
+// robot), else the closest point in that window (lateral = false), and reports no
+// reference when that is farther than max_distance_m. Without a previous s (first update,
+// or after the reference was lost) it acquires at the global closest point within
+// max_distance_m, but never more than window_m beyond the farthest s tracked since
+// reset(): a vehicle that leaves the path cannot pick it up again further on.
+
+struct ReferenceTrackerParams {
+  double max_distance_m{
+      0.5};              ///< reference point farther from the vehicle: no reference, default 0.5, (0, 5], m
+  double window_m{0.5};  ///< largest change of s between two updates, default 0.5, (0, 5], m
+};
+
+/// Throws std::invalid_argument naming the field when a value is out of range.
+void validate(const ReferenceTrackerParams& p);
+
+class ReferenceTracker {
+ public:
+  explicit ReferenceTracker(const ReferenceTrackerParams& p = {});
+  /// The reference for pose q (nullopt: none), from the tracker's state, which is not changed.
+  std::optional<PathError> evaluate(const Path& path, const Pose2& q) const;
+  /// evaluate() and keep the result as the new state.
+  std::optional<PathError> update(const Path& path, const Pose2& q);
+  /// Forget the previous s and the farthest s (a new trial).
+  void reset();
+  /// The last tracked s; empty when there is no reference.
+  std::optional<double> s() const { return s_; }
+  /// The farthest s tracked since reset().
+  std::optional<double> s_max() const { return s_max_; }
+  const ReferenceTrackerParams& params() const { return p_; }
+
+ private:
+  ReferenceTrackerParams p_;
+  std::optional<double> s_;
+  std::optional<double> s_max_;
+};
+
 }  // namespace cohelm::geometry

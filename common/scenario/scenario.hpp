@@ -77,6 +77,29 @@ struct Truth {
   geometry::Pose2 ref;  ///< the closest point with the path heading
 };
 
+// --- Ground truth tracked by continuity (issue 15) -----------------------------------
+/// The truth of a trial, sample after sample: the reference point follows the path
+/// (geometry::ReferenceTracker), so it never jumps to a far leg; nullopt when the vehicle
+/// is too far from the path for a reference (then no metric sample is taken). Holds no
+/// reference to the scenario: pass the same one to every call.
+struct Scenario;
+class TruthTracker {
+ public:
+  explicit TruthTracker(const geometry::ReferenceTrackerParams& p = {}) : tr_(p) {}
+  /// The truth for pose q (the reference point's pose) without changing the state.
+  std::optional<Truth> evaluate(const Scenario& sc, const geometry::Pose2& q) const;
+  /// evaluate() and keep the result as the state.
+  std::optional<Truth> update(const Scenario& sc, const geometry::Pose2& q);
+  /// The goal: a tracked reference at s >= goal_s_m with the reference point q within
+  /// max_distance_m of the path's goal point (s alone is not enough).
+  bool at_goal(const Scenario& sc, const Truth& t, const geometry::Pose2& q) const;
+  void reset() { tr_.reset(); }
+  const geometry::ReferenceTracker& tracker() const { return tr_; }
+
+ private:
+  geometry::ReferenceTracker tr_;
+};
+
 /// A colour, 8-bit BGR (OpenCV channel order).
 struct Bgr {
   std::uint8_t b{0};

@@ -42,6 +42,20 @@ sim:
     sigma_m_s: 0  # [0, 0.5] m/s; stationary std dev of the Gauss-Markov variation per axis (0: constant current)
     correlation_time_s: 30  # [0.1, 3600] s; Gauss-Markov time constant
     seed: 1  # [0, 9007199254740992] 1; seed of the current's generator
+  # issue 15: the velocity sensor of the onboard controller
+  velocity_sensor:
+    kind: "none"  # one of: none dvl ideal; what the onboard velocity controller measures: none (a stock BlueROV2: hull-model feed-forward, gyro, accelerometers; a current pushes it), dvl (ground velocity at the DVL's rate), ideal (the true velocity, for tests)
+    dvl_rate_hz: 8  # [1, 100] Hz; DVL fixes per second
+    dvl_noise_m_s: 0.005  # [0, 0.5] m/s; std dev of a DVL fix per axis
+    dvl_bias_m_s: 0.002  # [-0.2, 0.2] m/s; bias of every DVL fix, both axes
+    dvl_dropout_prob: 0.05  # [0, 1] 1; probability that a DVL fix is lost
+    dvl_gain: 0.3  # [0.001, 1] 1; the estimate moves this fraction of the way to each DVL fix
+    accel_noise_m_s2_rthz: 0.002  # [0, 0.1] m/s^2/sqrt(Hz); accelerometer white-noise density
+    accel_bias_m_s2: 0.005  # [-0.5, 0.5] m/s^2; accelerometer bias, both axes
+    gyro_noise_rad_s: 0.002  # [0, 0.1] rad/s; std dev of a gyro sample
+    gyro_bias_rad_s: 0.0005  # [-0.05, 0.05] rad/s; gyro bias
+    model_time_s: 2  # [0.1, 60] s; none: crossover between the hull model (slower) and the accelerometers (faster)
+    seed: 1  # [0, 9007199254740992] 1; seed of the sensor noise and dropouts
 command:
   timeout_s: 0.3  # [0.02, 10] s; no fresh valid command for longer than this: zero setpoints, failsafe set
   ramp_time_s: 1  # [0, 10] s; after a failsafe the command is ramped in from 0 to 1 over this time

@@ -153,6 +153,7 @@ void write_trials(const fs::path& run, const std::vector<TrialOutcome>& outcomes
     s["vision_error_max_e3_rad"] = opt_json(m.vision_error_max_e3_rad);
     s["max_abs_e2_m"] = m.max_abs_e2_m;
     s["path_lost_episodes"] = m.path_lost_episodes;
+    s["no_reference_fraction"] = m.no_reference_fraction;  // issue 15: samples too far from the path
     s["targets_total"] = o.targets_total;
     s["targets_recognised"] = o.targets_recognised;
     s["targets_correct"] = o.targets_correct;

@@ -122,7 +122,11 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
       truth_r.take_each([&](const cohelm_sim_SimTruth& s, const dds_sample_info_t&) {
         if (!dds::all_finite(s)) return;
         last_truth = s;
-        metrics.add_truth(t, s.e2_m, s.e3_rad, s.in_gap);
+        if (s.has_reference) {
+          metrics.add_truth(t, s.e2_m, s.e3_rad, s.in_gap);
+        } else {
+          metrics.add_no_reference(t);
+        }
         goal = goal || s.goal_reached;
       });
       vis_r.take_each([&](const cohelm_perception_PathObservation& s, const dds_sample_info_t&) {

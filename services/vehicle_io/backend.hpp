@@ -54,20 +54,22 @@ struct Measurement {
 
 /// The true state, for backends that know it (a simulator). Path terms are those of the
 /// vehicle's reference point (the surface point above the camera's optical centre) at the
-/// paper's reference robot (geometry::path_error: e1 = 0 where the lateral axis crosses).
+/// paper's reference robot (e1 = 0 where the lateral axis crosses), tracked by continuity
+/// along the path (scenario::TruthTracker, issue 15).
 struct GroundTruth {
-  double time_s{0.0};                ///< simulated time, s
-  geometry::Pose2 pose{};            ///< vehicle origin, world frame
-  double u_m_s{0.0};                 ///< body velocity over ground, forward, m/s
-  double v_m_s{0.0};                 ///< leftward, m/s
-  double r_rad_s{0.0};               ///< yaw rate, rad/s
-  double s_m{0.0};                   ///< arc length of the reference point, m
-  double e1_m{0.0};                  ///< m
-  double e2_m{0.0};                  ///< > 0: path to the left, m
-  double e3_rad{0.0};                ///< theta_r - theta, rad
-  double rho_1_m{0.0};               ///< curvature at the reference point, 1/m
-  bool in_gap{false};                ///< the reference point lies in a tape gap
-  bool goal_reached{false};          ///< s reached the goal since the last reset (latched)
+  double time_s{0.0};        ///< simulated time, s
+  geometry::Pose2 pose{};    ///< vehicle origin, world frame
+  double u_m_s{0.0};         ///< body velocity over ground, forward, m/s
+  double v_m_s{0.0};         ///< leftward, m/s
+  double r_rad_s{0.0};       ///< yaw rate, rad/s
+  double s_m{0.0};           ///< arc length of the reference point, m
+  double e1_m{0.0};          ///< m
+  double e2_m{0.0};          ///< > 0: path to the left, m
+  double e3_rad{0.0};        ///< theta_r - theta, rad
+  double rho_1_m{0.0};       ///< curvature at the reference point, 1/m
+  bool in_gap{false};        ///< the reference point lies in a tape gap
+  bool goal_reached{false};  ///< reached the goal (s and near the goal point) since the last reset (latched)
+  bool has_reference{true};  ///< false: too far from the path, the path terms hold their last values
   std::array<double, 4> thrust_n{};  ///< front-right, front-left, rear-right, rear-left, N
 };
 

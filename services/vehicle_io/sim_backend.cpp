@@ -101,21 +101,25 @@ void SimBackend::refresh(int64_t now_ns) {
   const geometry::Pose2 q = vehicle_.pose();
   const sim::BodyVelocity nu = vehicle_.body_velocity();
   const geometry::Vec2 ref_xy = geometry::body_to_world(q, params_.camera.offset_body_m);
-  const scenario::Truth t = scenario_.truth({ref_xy.x, ref_xy.y, q.theta}, s_hint_);
-  s_hint_ = t.s_m;
+  const geometry::Pose2 ref_pose{ref_xy.x, ref_xy.y, q.theta};
+  const std::optional<scenario::Truth> tracked = tracker_.update(scenario_, ref_pose);
 
   truth_.time_s = time_base_s_ + vehicle_.time_s();
   truth_.pose = q;
   truth_.u_m_s = nu.u_m_s;
   truth_.v_m_s = nu.v_m_s;
   truth_.r_rad_s = nu.r_rad_s;
-  truth_.s_m = t.s_m;
-  truth_.e1_m = t.e1_m;
-  truth_.e2_m = t.e2_m;
-  truth_.e3_rad = t.e3_rad;
-  truth_.rho_1_m = t.rho_1_m;
-  truth_.in_gap = t.in_gap;
-  truth_.goal_reached = truth_.goal_reached || t.s_m >= scenario_.goal_s_m;
+  truth_.has_reference = tracked.has_value();
+  if (tracked) {
+    const scenario::Truth& t = *tracked;
+    truth_.s_m = t.s_m;
+    truth_.e1_m = t.e1_m;
+    truth_.e2_m = t.e2_m;
+    truth_.e3_rad = t.e3_rad;
+    truth_.rho_1_m = t.rho_1_m;
+    truth_.in_gap = t.in_gap;
+    truth_.goal_reached = truth_.goal_reached || tracker_.at_goal(scenario_, t, ref_pose);
+  }
   const sim::Thrusts& th = vehicle_.thrusts();
   std::copy(th.begin(), th.end(), truth_.thrust_n.begin());
 
@@ -129,9 +133,11 @@ Measurement SimBackend::state() const {
   m.depth_m = depth_m_;
   m.camera_distance_m = camera_distance_m();
   m.yaw_rad = truth_.pose.theta;
-  m.yaw_rate_rad_s = truth_.r_rad_s;
-  m.v_xi_m_s = truth_.u_m_s;
-  m.v_eta_m_s = truth_.v_m_s;
+  // The onboard estimate, never the truth (issue 15; equal to it with the ideal sensor).
+  const sim::BodyVelocity est = vehicle_.velocity_estimate();
+  m.yaw_rate_rad_s = est.r_rad_s;
+  m.v_xi_m_s = est.u_m_s;
+  m.v_eta_m_s = est.v_m_s;
   m.armed = vehicle_.armed();
   m.battery_v = params_.battery_v;
   return m;
@@ -148,7 +154,7 @@ bool SimBackend::reset(const geometry::Pose2& pose) {
   vehicle_ = sim::SimVehicle(params_.vehicle, pose);
   vehicle_.set_armed(armed);
   depth_m_ = depth_target_m_ = params_.start_depth_m;
-  s_hint_.reset();
+  tracker_.reset();
   truth_.goal_reached = false;
   refresh(stamp_ns_);
   return true;

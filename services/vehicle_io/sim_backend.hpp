@@ -108,7 +108,7 @@ class SimBackend final : public Backend {
   double min_depth_m_;  // keeps the camera below the surface
   int64_t stamp_ns_{0};
   GroundTruth truth_{};
-  std::optional<double> s_hint_;
+  scenario::TruthTracker tracker_;  ///< the reference by continuity (issue 15)
 };
 
 }  // namespace cohelm::vehicle_io

@@ -171,6 +171,35 @@ void describe(config::Binder& b, Config& c) {
         "Gauss-Markov time constant");
   b.integer("sim.current.seed", c.current_seed, 0, int64_t{1} << 53, "1", "seed of the current's generator");
 
+  // --- issue 15: the velocity sensor of the onboard controller ---
+  sim::VelocitySensorParams& vs = v.velocity_sensor;
+  b.text(
+      "sim.velocity_sensor.kind", c.velocity_sensor,
+      "what the onboard velocity controller measures: none (a stock BlueROV2: hull-model feed-forward, gyro, "
+      "accelerometers; a current pushes it), dvl (ground velocity at the DVL's rate), ideal (the true "
+      "velocity, for tests)",
+      {"none", "dvl", "ideal"});
+  b.num("sim.velocity_sensor.dvl_rate_hz", vs.dvl_rate_hz, 1.0, 100.0, "Hz", "DVL fixes per second");
+  b.num("sim.velocity_sensor.dvl_noise_m_s", vs.dvl_noise_m_s, 0.0, 0.5, "m/s",
+        "std dev of a DVL fix per axis");
+  b.num("sim.velocity_sensor.dvl_bias_m_s", vs.dvl_bias_m_s, -0.2, 0.2, "m/s",
+        "bias of every DVL fix, both axes");
+  b.num("sim.velocity_sensor.dvl_dropout_prob", vs.dvl_dropout_prob, 0.0, 1.0, "1",
+        "probability that a DVL fix is lost");
+  b.num("sim.velocity_sensor.dvl_gain", vs.dvl_gain, 0.001, 1.0, "1",
+        "the estimate moves this fraction of the way to each DVL fix");
+  b.num("sim.velocity_sensor.accel_noise_m_s2_rthz", vs.accel_noise_m_s2_rthz, 0.0, 0.1, "m/s^2/sqrt(Hz)",
+        "accelerometer white-noise density");
+  b.num("sim.velocity_sensor.accel_bias_m_s2", vs.accel_bias_m_s2, -0.5, 0.5, "m/s^2",
+        "accelerometer bias, both axes");
+  b.num("sim.velocity_sensor.gyro_noise_rad_s", vs.gyro_noise_rad_s, 0.0, 0.1, "rad/s",
+        "std dev of a gyro sample");
+  b.num("sim.velocity_sensor.gyro_bias_rad_s", vs.gyro_bias_rad_s, -0.05, 0.05, "rad/s", "gyro bias");
+  b.num("sim.velocity_sensor.model_time_s", vs.model_time_s, 0.1, 60.0, "s",
+        "none: crossover between the hull model (slower) and the accelerometers (faster)");
+  b.integer("sim.velocity_sensor.seed", c.velocity_sensor_seed, 0, int64_t{1} << 53, "1",
+            "seed of the sensor noise and dropouts");
+
   sim::CommandGateParams& g = c.gate;
   b.num("command.timeout_s", g.timeout_s, 0.02, 10.0, "s",
         "no fresh valid command for longer than this: zero setpoints, failsafe set");
@@ -265,6 +294,9 @@ SimBackendParams sim_params(const Config& c) {
     t.max_reverse_n = c.thruster_max_reverse_n;
   }
   p.vehicle.current.seed = static_cast<std::uint64_t>(c.current_seed);
+  // issue 15: the velocity sensor (the text was checked against the allowed names).
+  sim::parse_velocity_sensor(c.velocity_sensor, p.vehicle.velocity_sensor.kind);
+  p.vehicle.velocity_sensor.seed = static_cast<std::uint64_t>(c.velocity_sensor_seed);
   p.render.texture_seed = static_cast<std::uint64_t>(c.texture_seed);
   p.noise_seed = static_cast<std::uint64_t>(c.noise_seed);
   p.camera = geometry::CameraModel::from_fov(c.camera_width_px, c.camera_height_px,
@@ -634,6 +666,7 @@ class Node {
     s.thrust_n_1 = t.thrust_n[1];
     s.thrust_n_2 = t.thrust_n[2];
     s.thrust_n_3 = t.thrust_n[3];
+    s.has_reference = t.has_reference;
     truth_w_->write(s);
   }
 

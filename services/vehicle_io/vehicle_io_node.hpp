@@ -70,6 +70,9 @@ struct Config {
   int mavlink_target_system{1};
   int mavlink_target_component{1};
   int mavlink_mode{2};
+  // --- issue 15: the velocity sensor of the onboard controller (sim.velocity_sensor.*) ---
+  std::string velocity_sensor{"none"};  ///< ideal | dvl | none, default none (a stock BlueROV2)
+  int64_t velocity_sensor_seed{1};      ///< noise and dropout generator seed, default 1, [0, 2^53]
 };
 
 /// Binds every key (README.md lists them).

@@ -172,3 +172,113 @@ TEST(Geometry, HintDoesNotFreezeTheReferenceAtASegmentJoint) {
     prev = pr.s_m;
   }
 }
+
+// --- Reference tracking by continuity (issue 15) -------------------------------------
+
+namespace {
+// The deploy u_path's shape: 3.4 m -x, right quarter circle r 0.7, 0.3 m, right quarter, 3.4 m +x.
+Path u_path() {
+  return Path({4.9, 0.55, kPi},
+              {{3.4, 0.0}, {0.35 * kPi, -1.0 / 0.7}, {0.3, 0.0}, {0.35 * kPi, -1.0 / 0.7}, {3.4, 0.0}});
+}
+}  // namespace
+
+TEST(ReferenceTracker, StartBesideTheStartNeverTakesTheFarLeg) {
+  // 0.25 m beside the start, heading 20 deg toward the tape: the lateral axis misses the
+  // first leg (it crosses its line behind the path's start) but crosses the last leg
+  // 1.6 m away. The stateless path_error takes that crossing (s near the end: the false
+  // goal of issue 15); the tracker takes the start.
+  const Path path = u_path();
+  const Pose2 q{4.9, 0.8, kPi + 20.0 * kPi / 180.0};
+  const PathError stateless = path_error(path, q);
+  EXPECT_GT(stateless.proj.s_m, 8.0);  // the defect the tracker avoids
+  ReferenceTracker tr;
+  const std::optional<PathError> pe = tr.update(path, q);
+  ASSERT_TRUE(pe.has_value());
+  EXPECT_LT(pe->proj.s_m, 0.3);
+  EXPECT_LT(std::abs(pe->err.e2), 0.3);
+}
+
+TEST(ReferenceTracker, ApproachAtAnAngleIsContinuous) {
+  // From 0.45 m beside the first leg the vehicle drives at 30 deg toward it, crosses it and
+  // goes on along it. Its lateral axis first meets the tape's line behind the path's start:
+  // the closest point is the reference until the crossing is on the path, then s moves
+  // once by the difference of the two (e2 tan e3, here about 0.24 m); otherwise it moves
+  // smoothly.
+  const Path path = u_path();
+  ReferenceTracker tr;
+  Pose2 q{4.7, 1.0, kPi + 30.0 * kPi / 180.0};
+  std::optional<double> prev;
+  int with_ref = 0;
+  int switches = 0;
+  for (int i = 0; i < 400; ++i) {
+    q.x += 0.005 * std::cos(q.theta);
+    q.y += 0.005 * std::sin(q.theta);
+    if (q.y < 0.55) q.theta = kPi;  // on the tape: along it
+    const std::optional<PathError> pe = tr.update(path, q);
+    if (!pe) continue;
+    ++with_ref;
+    EXPECT_LT(std::abs(pe->err.e2), 0.5 + 1e-9);
+    if (prev && std::abs(pe->proj.s_m - *prev) >= 0.02) {
+      ++switches;
+      EXPECT_LT(std::abs(pe->proj.s_m - *prev), 0.3) << "step " << i;
+      EXPECT_TRUE(pe->lateral) << "step " << i;
+    }
+    prev = pe->proj.s_m;
+  }
+  EXPECT_LE(switches, 1);
+  EXPECT_GT(with_ref, 380);
+  EXPECT_GT(*prev, 1.0);
+  EXPECT_LT(*prev, 3.4);
+}
+
+TEST(ReferenceTracker, WanderOffGivesNoReferenceAndComesBackWithoutSkippingAhead) {
+  const Path path = u_path();
+  ReferenceTracker tr;
+  // On the first leg at s = 1.
+  ASSERT_TRUE(tr.update(path, {3.9, 0.55, kPi}).has_value());
+  // Drifts off sideways (toward the last leg, 1.7 m away): no reference beyond 0.5 m, and
+  // never the last leg on the way.
+  bool lost = false;
+  for (double y = 0.55; y <= 2.2; y += 0.01) {
+    const std::optional<PathError> pe = tr.update(path, {3.9, y, kPi});
+    if (!pe) {
+      lost = true;
+      continue;
+    }
+    EXPECT_LT(pe->proj.s_m, 1.6) << "y " << y;  // never the far leg (s 7.6 there)
+  }
+  EXPECT_TRUE(lost);
+  EXPECT_FALSE(tr.s().has_value());
+  // Right over the last leg now: not picked up, it is far ahead of where the vehicle was.
+  EXPECT_FALSE(tr.update(path, {3.9, 2.25, 0.0}).has_value());
+  // Back over the first leg: the reference is there again.
+  const std::optional<PathError> back = tr.update(path, {3.7, 0.6, kPi});
+  ASSERT_TRUE(back.has_value());
+  EXPECT_NEAR(back->proj.s_m, 1.2, 0.05);
+  // evaluate() does not change the state.
+  EXPECT_TRUE(tr.evaluate(path, {3.9, 2.25, 0.0}) == std::nullopt);
+  tr.reset();
+  EXPECT_FALSE(tr.s_max().has_value());
+}
+
+TEST(ReferenceTracker, FollowsTheUTurnAndAgreesWithPathErrorOnThePath) {
+  // Along the whole path 0.1 m to the left with heading errors of +-0.3 rad: the tracker
+  // gives the lateral crossing path_error gives there (no far leg is near), s increases.
+  const Path path = u_path();
+  ReferenceTracker tr;
+  double prev = -1.0;
+  for (double s = 0.05; s < path.length() - 0.05; s += 0.01) {
+    const Pose2 on = path.pose_at(s);
+    const Vec2 off = rotate({0.0, 0.1}, on.theta);
+    const Pose2 q{on.x + off.x, on.y + off.y, wrap_pi(on.theta + 0.3 * std::sin(3.0 * s))};
+    const std::optional<PathError> pe = tr.update(path, q);
+    ASSERT_TRUE(pe.has_value()) << "s " << s;
+    const PathError st = path_error(path, q, pe->proj.s_m);
+    EXPECT_NEAR(pe->proj.s_m, st.proj.s_m, 1e-9) << "s " << s;
+    EXPECT_GT(pe->proj.s_m, prev - 0.02);
+    prev = pe->proj.s_m;
+  }
+  EXPECT_THROW(ReferenceTracker({0.0, 0.5}), std::invalid_argument);
+  EXPECT_THROW(ReferenceTracker({0.5, -1.0}), std::invalid_argument);
+}

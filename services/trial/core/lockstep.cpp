@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -81,8 +82,10 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
   control::ControlOutputs cout{};
   hc::ConsoleOutputs con{};
   hc::OperatorOutputs opo{};
-  std::optional<double> s_hint;
-  scenario::Truth truth = sc.truth(vehicle.pose());
+  // The truth follows the reference along the path (issue 15); none while the vehicle is
+  // too far from the path: then no metric sample and no goal.
+  scenario::TruthTracker tracker;
+  std::optional<scenario::Truth> truth = tracker.update(sc, vehicle.pose());
   bool last_vis_valid = false;
   double last_vis_e2 = 0.0, last_vis_e3 = 0.0;
   std::uint64_t frame_index = 0;
@@ -102,9 +105,17 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
       next_frame_s += frame_period_s;
       // The truth at the pose this frame shows (the 100 Hz truth below may be up to 9 ms
       // old): what vision is judged against.
-      const scenario::Truth at_frame = sc.truth(vehicle.pose(), s_hint);
+      const std::optional<scenario::Truth> at_frame = tracker.evaluate(sc, vehicle.pose());
       // What the sensor reported, logged as it left the sensor.
-      FrameRecord fr{t, at_frame.e2_m, at_frame.e3_rad, at_frame.in_gap, false, 0.0, 0.0, 0.0};
+      FrameRecord fr{t,
+                     at_frame ? at_frame->e2_m : 0.0,
+                     at_frame ? at_frame->e3_rad : 0.0,
+                     at_frame ? at_frame->in_gap : false,
+                     false,
+                     0.0,
+                     0.0,
+                     0.0};
+      fr.truth_valid = at_frame.has_value();
       if (cfg.vision_in_loop) {
         shared->render(vehicle.pose(), cfg.camera.distance_m,
                        mix_seed(mix_seed(trial.seed, cfg.camera.noise_seed), frame_index), img);
@@ -122,11 +133,12 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
         fr.e3_rad = ob.e3_rad;
         fr.rho_1_m = ob.rho_1_m;
       } else {
-        // An ideal sensor: the truth at the reference point, invalid in gaps.
-        fr.valid = !truth.in_gap;
-        fr.e2_m = truth.e2_m;
-        fr.e3_rad = truth.e3_rad;
-        fr.rho_1_m = truth.rho_1_m;
+        // An ideal sensor: the truth at the reference point, invalid in gaps and without
+        // a reference.
+        fr.valid = truth && !truth->in_gap;
+        fr.e2_m = truth ? truth->e2_m : 0.0;
+        fr.e3_rad = truth ? truth->e3_rad : 0.0;
+        fr.rho_1_m = truth ? truth->rho_1_m : 0.0;
       }
       out.frame_log.push_back(fr);
       control::PathSample ps;
@@ -139,7 +151,7 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
       last_vis_e2 = ps.e2_m;
       last_vis_e3 = ps.e3_rad;
       metrics.add_vision(t, fr.valid, fr.e2_m, fr.e3_rad);
-      if (fr.valid && !fr.truth_in_gap)
+      if (fr.valid && fr.truth_valid && !fr.truth_in_gap)
         metrics.add_vision_error(t, fr.e2_m - fr.truth_e2_m, geometry::wrap_pi(fr.e3_rad - fr.truth_e3_rad));
       pending_obs = ps;
       ++frame_index;
@@ -207,17 +219,21 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
 
     // 5. truth, metrics, series
     if (k % kTruthTicks == 0) {
-      truth = sc.truth(vehicle.pose(), s_hint);
-      s_hint = truth.s_m;
-      metrics.add_truth(t, truth.e2_m, truth.e3_rad, truth.in_gap);
-      goal = truth.s_m >= sc.goal_s_m;
+      truth = tracker.update(sc, vehicle.pose());
+      if (truth) {
+        metrics.add_truth(t, truth->e2_m, truth->e3_rad, truth->in_gap);
+        goal = tracker.at_goal(sc, *truth, vehicle.pose());
+      } else {
+        metrics.add_no_reference(t);
+      }
     }
     if (k % series_ticks == 0) {
       const geometry::Pose2 q = vehicle.pose();
-      out.series.push_back({t, q.x, q.y, q.theta, truth.s_m, truth.e2_m, truth.e3_rad, truth.in_gap,
-                            last_vis_valid, last_vis_e2, last_vis_e3, cout.status.assist_active,
-                            con.speed_m_s, con.stick.phi_rad, cout.guidance.phi_d_rad,
-                            cout.command.omega_rad_s});
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      out.series.push_back({t, q.x, q.y, q.theta, truth ? truth->s_m : nan, truth ? truth->e2_m : nan,
+                            truth ? truth->e3_rad : nan, truth && truth->in_gap, last_vis_valid, last_vis_e2,
+                            last_vis_e3, cout.status.assist_active, con.speed_m_s, con.stick.phi_rad,
+                            cout.guidance.phi_d_rad, cout.command.omega_rad_s});
     }
   }
   metrics.finish(static_cast<double>(k - 1) * kTickS, goal);

@@ -64,6 +64,7 @@ struct LockstepConfig {
 };
 
 /// One row of a trial's time series (the columns of timeseries/p<id>_<mode>.csv).
+/// s_m, e2_m, e3_rad are NaN while the vehicle has no reference (too far from the path).
 struct SeriesRow {
   double t_s, x_m, y_m, theta_rad, s_m, e2_m, e3_rad;
   bool in_gap, vis_valid;
@@ -80,6 +81,7 @@ struct FrameRecord {
   bool truth_in_gap;
   bool valid;
   double e2_m, e3_rad, rho_1_m;
+  bool truth_valid{true};  ///< false: the vehicle had no reference there (truth_* are 0)
 };
 
 /// One control step that took a new path sample: the path input the control core got.

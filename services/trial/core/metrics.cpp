@@ -21,6 +21,11 @@ void MetricsAccumulator::add_truth(double t_s, double e2_m, double e3_rad, bool 
   if (in_gap_) close_episode(t_s);
 }
 
+void MetricsAccumulator::add_no_reference(double t_s) {
+  if (!start_s_ || end_s_ || t_s < *start_s_) return;
+  ++n_noref_;
+}
+
 void MetricsAccumulator::add_vision(double t_s, bool valid, double e2_m, double e3_rad) {
   if (!start_s_ || end_s_ || t_s < *start_s_) return;
   ++n_vis_;
@@ -92,6 +97,9 @@ TrialMetrics MetricsAccumulator::result() const {
   m.path_lost_episodes = episodes_;
   m.path_lost_s = lost_s_;
   m.truth_samples = n_truth_;
+  m.no_reference_samples = n_noref_;
+  if (n_truth_ + n_noref_ > 0)
+    m.no_reference_fraction = static_cast<double>(n_noref_) / static_cast<double>(n_truth_ + n_noref_);
   m.vision_samples = n_vis_;
   m.vision_valid = n_vis_valid_;
   return m;

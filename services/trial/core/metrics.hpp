@@ -40,6 +40,10 @@ struct TrialMetrics {
   int path_lost_episodes{0};
   double path_lost_s{0.0};
   std::uint64_t truth_samples{0};
+  /// Truth samples without a reference (the vehicle too far from the path): not in any
+  /// RMSE; their share of all truth samples.
+  std::uint64_t no_reference_samples{0};
+  double no_reference_fraction{0.0};
   std::uint64_t vision_samples{0};
   std::uint64_t vision_valid{0};
 };
@@ -50,6 +54,8 @@ class MetricsAccumulator {
   /// The trial starts at t_s (samples before it are ignored).
   void start(double t_s);
   void add_truth(double t_s, double e2_m, double e3_rad, bool in_gap);
+  /// A truth sample without a reference: counted, in no RMSE.
+  void add_no_reference(double t_s);
   void add_vision(double t_s, bool valid, double e2_m, double e3_rad);
   /// Vision's error against the truth at the frame's pose (vision minus truth), for a
   /// valid observation outside a gap.
@@ -69,6 +75,7 @@ class MetricsAccumulator {
   bool completed_{false};
   double sum_e2_{0.0}, sum_e3_{0.0};
   std::uint64_t n_truth_{0};
+  std::uint64_t n_noref_{0};
   double sum_ve2_{0.0}, sum_ve3_{0.0};
   std::uint64_t n_vis_{0}, n_vis_valid_{0};
   double sum_de2_{0.0}, sum_de3_{0.0}, max_de2_{0.0}, max_de3_{0.0};

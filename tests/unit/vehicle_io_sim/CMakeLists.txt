@@ -6,5 +6,6 @@ cohelm_test(unit_vehicle_io_sim
     velocity_controller_test.cpp
     command_gate_test.cpp
     sim_vehicle_test.cpp
+    velocity_sensor_test.cpp
   LIBS vehicle_io_sim_core
   TIMEOUT 60)

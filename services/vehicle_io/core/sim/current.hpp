@@ -7,9 +7,9 @@
 #pragma once
 
 #include <cstdint>
-#include <random>
 
 #include "common/geometry/se2.hpp"
+#include "services/vehicle_io/core/sim/normal_rng.hpp"
 
 namespace cohelm::vehicle_io::sim {
 
@@ -35,10 +35,8 @@ class WaterCurrent {
   const CurrentParams& params() const { return params_; }
 
  private:
-  double normal();
-
   CurrentParams params_;
-  std::mt19937_64 rng_;
+  NormalRng rng_;
   geometry::Vec2 velocity_;
 };
 

@@ -23,7 +23,8 @@ SimVehicle::SimVehicle(const SimVehicleParams& params, const geometry::Pose2& st
       allocator_(params.thrusters),
       bank_(params.thrusters),
       controller_(params.hydro, params.controller),
-      current_(params.current) {}
+      current_(params.current),
+      estimator_(params.velocity_sensor, params.hydro, {}) {}
 
 void SimVehicle::set_armed(bool armed) {
   if (armed_ && !armed) controller_.reset();
@@ -41,14 +42,17 @@ void SimVehicle::step(double dt_s) {
 
 void SimVehicle::substep(double h) {
   if (armed_) {
-    const Tau desired = controller_.update(setpoint_, model_.state().nu, h);
+    const Tau desired = controller_.update(setpoint_, estimator_.estimate(), h);
     allocation_ = allocator_.allocate(desired);
     controller_.set_achieved(allocation_.achieved);
   } else {
     allocation_ = Allocation{};
   }
   bank_.step(allocation_.thrust_n, h);
-  model_.step(h, allocator_.force(bank_.thrust()), current_.velocity());
+  const BodyVelocity before = model_.state().nu;
+  const Tau thrust = allocator_.force(bank_.thrust());
+  model_.step(h, thrust, current_.velocity());
+  estimator_.step(h, before, model_.state().nu, thrust);
   current_.step(h);
   time_s_ += h;
 }

@@ -17,6 +17,7 @@
 #include "services/vehicle_io/core/sim/thrusters.hpp"
 #include "services/vehicle_io/core/sim/types.hpp"
 #include "services/vehicle_io/core/sim/velocity_controller.hpp"
+#include "services/vehicle_io/core/sim/velocity_sensor.hpp"
 
 namespace cohelm::vehicle_io::sim {
 
@@ -26,6 +27,9 @@ struct SimVehicleParams {
   VelocityControllerParams controller{};  ///< gains
   CurrentParams current{};                ///< water current (default none)
   double integration_rate_hz{500.0};      ///< largest internal step 1/rate, default 500, [200, 10000], Hz
+  // issue 15: what the controller measures of the velocity (velocity_sensor.hpp); default
+  // ideal here (the true velocity, as before), none in vehicle_io's config.
+  VelocitySensorParams velocity_sensor{};
 };
 
 class SimVehicle {
@@ -45,6 +49,10 @@ class SimVehicle {
 
   geometry::Pose2 pose() const { return model_.state().pose; }
   BodyVelocity body_velocity() const { return model_.state().nu; }
+  /// The onboard estimate of the body velocity the controller feeds back (issue 15:
+  /// equal to body_velocity() only with the ideal sensor). What vehicle/state reports.
+  BodyVelocity velocity_estimate() const { return estimator_.estimate(); }
+  const VelocityEstimator& estimator() const { return estimator_; }
   /// Present thruster forces, N (front-right, front-left, rear-right, rear-left).
   const Thrusts& thrusts() const { return bank_.thrust(); }
   /// The last allocation (commands to the thrusters before their lag, achieved force).
@@ -67,6 +75,7 @@ class SimVehicle {
   ThrusterBank bank_;
   VelocityController controller_;
   WaterCurrent current_;
+  VelocityEstimator estimator_;
   BodyVelocity setpoint_{};
   Allocation allocation_{};
   bool armed_{true};
