@@ -2,6 +2,7 @@
 # The paper's study: 16 simulated participants, MC and CC each, crossover with
 # counterbalanced order, vision in the loop, in lockstep (no DDS); then the statistics
 # and the report.   ./cohelm experiment [--participants N] [--seed S] [--out DIR] [--set k=v ...]
+# ./cohelm experiment --conditions FILE [--out DIR] [--participants N]: per condition of a grid.
 # With --live --participants FILE: the same design with people at a real joystick.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -10,6 +11,10 @@ export COHELM_SOURCE_DIR="$ROOT"
 out=""
 args=()
 live=0
+# --conditions FILE: the crossover per condition of a YAML grid (tools/conditions.py, issue 15).
+for a in "$@"; do
+  if [ "$a" = "--conditions" ]; then exec /usr/bin/python3 "$ROOT/tools/conditions.py" "$@"; fi
+done
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift ;;

@@ -12,6 +12,10 @@ law:
   c0_1_s: 1  # [0, 100] 1/s; c0 of the Sontag-type gain p; heading gain near the path (> 0)
   alpha_1_m: 6  # [0, 50] 1/m; alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path (> 0)
   beta_max_rad: 0.8  # [0, 1.5] rad; limit of |beta| (> 0)
+  # issue 15: lateral drift (water current) compensation
+  drift_gain_1_s2: 0.3  # [0, 5] 1/s^2; k_d of the lateral drift estimate d' = -k_d e2, commanded as v_eta -= d (0: off, the paper's law)
+  drift_max_m_s: 0.2  # [0, 1] m/s; clamp of |d|
+  drift_min_speed_m_s: 0.05  # [0, 1] m/s; d adapts only while |V| is at least this (not observable when hovering)
   curvature_feedforward: true  # true or false; add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)
   feedforward_fade_rad: 0.3  # [0.01, 0.7803981634] rad; the feedforward fades out over this last part of the e3 range of D; at most (pi/2 - e3_margin_rad)/2
   e3_margin_rad: 0.1  # [0.01, 1] rad; the law is evaluated with |e3| clamped to pi/2 - e3_margin_rad (domain D)

@@ -9,6 +9,13 @@ experiment:
   time_limit_s: 120  # [1, 3600] s; a trial not at the goal by then ends
   series_rate_hz: 20  # [1, 100] Hz; time-series rows per second
   jpeg: false  # true or false; encode and decode every frame as JPEG in the lockstep loop, as the live system does (slower)
+  # issue 15: the simulated population, for studies across conditions
+  population:
+    skill_lo: 0  # [0, 1] 1; participants' skill is drawn uniformly from [skill_lo, skill_hi] (perception noise, anticipation)
+    skill_hi: 1  # [0, 1] 1; upper end of the skill draw
+    reaction_delay_median_s: 0.25  # [0.05, 1] s; median of the log-normal reaction-delay draw
+    reaction_delay_lo_s: 0.15  # [0, 1.5] s; shortest reaction delay drawn
+    reaction_delay_hi_s: 0.5  # [0.05, 1.5] s; longest reaction delay drawn
 services:
   control_config: ""  # any text; control config the study uses (empty: deploy/config/control.yaml, what the live service reads)
   vehicle_io_config: ""  # any text; vehicle_io config the study uses (empty: deploy/config/vehicle_io.yaml)

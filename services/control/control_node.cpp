@@ -50,6 +50,12 @@ void describe(config::Binder& b, Config& c) {
   b.num("law.alpha_1_m", p.alpha_1_m, 0.0, 50.0, "1/m",
         "alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path (> 0)");
   b.num("law.beta_max_rad", p.beta_max_rad, 0.0, 1.5, "rad", "limit of |beta| (> 0)");
+  // --- issue 15: lateral drift (water current) compensation ---
+  b.num("law.drift_gain_1_s2", p.drift_gain_1_s2, 0.0, 5.0, "1/s^2",
+        "k_d of the lateral drift estimate d' = -k_d e2, commanded as v_eta -= d (0: off, the paper's law)");
+  b.num("law.drift_max_m_s", p.drift_max_m_s, 0.0, 1.0, "m/s", "clamp of |d|");
+  b.num("law.drift_min_speed_m_s", p.drift_min_speed_m_s, 0.0, 1.0, "m/s",
+        "d adapts only while |V| is at least this (not observable when hovering)");
   b.flag("law.curvature_feedforward", p.curvature_feedforward,
          "add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)");
   b.num(

@@ -33,6 +33,17 @@ void describe(config::Binder& b, Config& c) {
         "time-series rows per second");
   b.flag("experiment.jpeg", c.lockstep.camera.jpeg,
          "encode and decode every frame as JPEG in the lockstep loop, as the live system does (slower)");
+  // --- issue 15: the simulated population, for studies across conditions ---
+  haptic_console::PopulationSpec& ps = c.population;
+  b.num("experiment.population.skill_lo", ps.skill.lo, 0.0, 1.0, "1",
+        "participants' skill is drawn uniformly from [skill_lo, skill_hi] (perception noise, anticipation)");
+  b.num("experiment.population.skill_hi", ps.skill.hi, 0.0, 1.0, "1", "upper end of the skill draw");
+  b.num("experiment.population.reaction_delay_median_s", ps.reaction_delay_s.median, 0.05, 1.0, "s",
+        "median of the log-normal reaction-delay draw");
+  b.num("experiment.population.reaction_delay_lo_s", ps.reaction_delay_s.lo, 0.0, 1.5, "s",
+        "shortest reaction delay drawn");
+  b.num("experiment.population.reaction_delay_hi_s", ps.reaction_delay_s.hi, 0.05, 1.5, "s",
+        "longest reaction delay drawn");
   b.text("services.control_config", c.control_config,
          "control config the study uses (empty: deploy/config/control.yaml, what the live service reads)");
   b.text("services.vehicle_io_config", c.vehicle_io_config,
@@ -150,8 +161,17 @@ int run_experiment(runtime::Context& ctx, const Config& cfg_in, const Options& o
   const scenario::Scenario sc = scenario::load_scenario(file);
   const auto seed = static_cast<std::uint64_t>(cfg.seed);
   const auto schedule = crossover_schedule(cfg.participants, seed);
+  const haptic_console::PopulationSpec& ps = cfg.population;
+  if (!(ps.skill.lo <= ps.skill.hi) || !(ps.reaction_delay_s.lo <= ps.reaction_delay_s.median &&
+                                         ps.reaction_delay_s.median <= ps.reaction_delay_s.hi)) {
+    ctx.log().error(
+        "experiment.population: needs skill_lo <= skill_hi and reaction_delay_lo_s <= "
+        "reaction_delay_median_s <= "
+        "reaction_delay_hi_s");
+    return 2;
+  }
   const auto population = haptic_console::draw_population(
-      {}, seed, static_cast<std::size_t>(cfg.participants), cfg.lockstep.operator_base);
+      cfg.population, seed, static_cast<std::size_t>(cfg.participants), cfg.lockstep.operator_base);
   std::unique_ptr<vehicle_io::SurfaceRenderer> renderer;
   if (cfg.lockstep.vision_in_loop)
     renderer =

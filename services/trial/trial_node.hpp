@@ -9,6 +9,7 @@
 #include "common/dds/qos.hpp"
 #include "common/dds/topics.hpp"
 #include "common/runtime/runtime.hpp"
+#include "services/haptic_console/core/population.hpp"
 #include "services/trial/core/lockstep.hpp"
 
 namespace cohelm::trial {
@@ -28,6 +29,8 @@ struct Config {
   double live_time_limit_s{120.0};
   double live_settle_s{1.0};
   double live_start_timeout_s{30.0};
+  // --- issue 15: the simulated population (experiment.population.*), for studies across conditions ---
+  haptic_console::PopulationSpec population{};
   dds::QosConfig qos;
   dds::topics::Names topics;
 };

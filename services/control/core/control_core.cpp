@@ -147,10 +147,15 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
     law_in.speed_m_s = V;
   }
   const double wb = blend_profile(sigma_);
+  // issue 15: the drift estimate adapts on live errors while the assistance acts, and is
+  // held otherwise.
+  if (source_ == LawSource::kLive && wanted) drift_m_s_ = drift_update(drift_m_s_, law_in.e2_m, V, dt_s, p);
 
   const double beta = wb * law.beta_rad;
   double v_xi = V * std::cos(beta);
-  double v_eta = V * std::sin(beta);
+  // The drift estimate is the current, not path guidance: in CC it stays applied while the
+  // assistance is off or fading (through a gap the current keeps pushing).
+  double v_eta = V * std::sin(beta) - (mode_ == Mode::kCc ? drift_m_s_ : 0.0);
   const double v_big = std::max(std::abs(v_xi), std::abs(v_eta));
   if (v_big > p.v_max_m_s) {
     v_xi *= p.v_max_m_s / v_big;

@@ -50,6 +50,11 @@ class ControlCore {
   LawSource source_{LawSource::kNone};  // where beta and u come from while sigma > 0
   LawOutput held_;                      // last live law output, used while kHeld
   LawInput held_in_;                    // the errors it was evaluated on
+  double drift_m_s_{0.0};               // issue 15: lateral drift estimate d, m/s
+
+ public:
+  /// The lateral drift estimate d (issue 15), m/s.
+  double drift_m_s() const { return drift_m_s_; }
 };
 
 }  // namespace cohelm::control

@@ -53,6 +53,10 @@ std::string validate_params(const ControlParams& p) {
       {"e2_input_max_m", p.e2_input_max_m, 0.0, 20.0, true},
       {"rho_input_max_1_m", p.rho_input_max_1_m, 0.0, 100.0, true},
       {"phi_input_max_rad", p.phi_input_max_rad, p.phi_max_rad, stickmap::kGuidancePhiMaxRad, false},
+      // issue 15: drift compensation
+      {"drift_gain_1_s2", p.drift_gain_1_s2, 0.0, 5.0, false},
+      {"drift_max_m_s", p.drift_max_m_s, 0.0, 1.0, false},
+      {"drift_min_speed_m_s", p.drift_min_speed_m_s, 0.0, 1.0, false},
   };
   for (const Rule& r : rules) {
     if (!in_range(r.value, r.lo, r.hi, r.open_lo)) {

@@ -98,6 +98,16 @@ struct ControlParams {
   /// |OperatorInput.phi_y_rad| accepted. Default 1.5, range [phi_max, 3.2], rad.
   double phi_input_max_rad{1.5};
 
+  // --- issue 15: lateral drift (water current) compensation, README "Water current" ---
+  /// k_d of the drift estimate d' = -k_d e2, applied as v_eta -= d; 0 = off (the paper's
+  /// law). Default 0.3, range [0, 5], 1/s^2.
+  double drift_gain_1_s2{0.3};
+  /// |d| is clamped to this. Default 0.2, range [0, 1], m/s.
+  double drift_max_m_s{0.2};
+  /// d adapts only while |V| is at least this (it is not observable when hovering).
+  /// Default 0.05, range [0, 1], m/s.
+  double drift_min_speed_m_s{0.05};
+
   /// Mode after start. Default MC (the operator opts into the assistance).
   Mode initial_mode{Mode::kMc};
 };

@@ -103,4 +103,9 @@ LawOutput path_following_law(const LawInput& in, const ControlParams& p) {
   return out;
 }
 
+double drift_update(double d_m_s, double e2_m, double speed_m_s, double dt_s, const ControlParams& p) {
+  if (p.drift_gain_1_s2 <= 0.0 || std::abs(speed_m_s) < p.drift_min_speed_m_s || !(dt_s > 0.0)) return d_m_s;
+  return std::clamp(d_m_s - dt_s * p.drift_gain_1_s2 * e2_m, -p.drift_max_m_s, p.drift_max_m_s);
+}
+
 }  // namespace cohelm::control

@@ -98,7 +98,8 @@ TEST(ControlCore, ManualModeOutputIsTheStick) {
 }
 
 TEST(ControlCore, CooperativeModeTranslatesByBetaAndTurnsWithTheStick) {
-  const ControlParams p;
+  ControlParams p;
+  p.drift_gain_1_s2 = 0.0;  // the exact formulas of the paper's law (the drift estimate: closed_loop_test)
   ControlCore core(p);
   std::int64_t t = at(1.0);
   const PathSample path = path_at(0, 0.15, 0.1, 0.4);
@@ -128,6 +129,7 @@ TEST(ControlCore, CooperativeModeTranslatesByBetaAndTurnsWithTheStick) {
 
 TEST(ControlCore, SpeedIsSaturatedKeepingDirection) {
   ControlParams p;
+  p.drift_gain_1_s2 = 0.0;  // the exact formulas of the paper's law (the drift estimate: closed_loop_test)
   ControlCore core(p);
   std::int64_t t = at(1.0);
   const ControlOutputs o = engage(core, t, 0.8, 0.0, path_at(0, 0.4, 0.0, 0.0));
@@ -287,6 +289,7 @@ TEST(ControlCore, HandOverNeverStepsACommand) {
   // Bound for a blended quantity x: |x| * max S' * dt / T with max S' = 15/8, and for its
   // second difference |x| * max S'' * (dt / T)^2 with max S'' = 10 / sqrt(3).
   ControlParams p;
+  p.drift_gain_1_s2 = 0.0;  // the exact formulas of the paper's law (the drift estimate: closed_loop_test)
   const Trace smooth = run_script(p, true);
   // The script must really switch: all these reasons occur.
   for (AssistReason r : {AssistReason::kOperatorOff, AssistReason::kPathInvalid, AssistReason::kManualMode,
@@ -318,7 +321,7 @@ TEST(ControlCore, HandOverNeverStepsACommand) {
   EXPECT_EQ(mi[4], p.guidance_kp_n_rad);
   // Without events, after the first blend-in, the loop itself changes slowly: the steps
   // above are the hand-over's.
-  const std::array<double, 7> quiet = max_step(run_script(ControlParams{}, false), 75);
+  const std::array<double, 7> quiet = max_step(run_script(p, false), 75);
   EXPECT_LT(quiet[1], 0.003);
   for (const auto* m : {&ms, &mi, &quiet}) {
     std::printf("per-cycle max: v_xi %.4f v_eta %.4f omega %.4f phi_d %.4f kp %.3f kd %.4f beta %.4f\n",
@@ -379,7 +382,8 @@ TEST(ControlCore, GuidanceStaysInsideTheConsolesRangesAtAnyStep) {
 TEST(ControlCore, PathBackDuringFadeOutWaitsForZeroThenBlendsIn) {
   // Held values fade to zero before live ones blend in, so the command never jumps
   // between the old and the new law output.
-  const ControlParams p;
+  ControlParams p;
+  p.drift_gain_1_s2 = 0.0;  // the exact formulas of the paper's law (the drift estimate: closed_loop_test)
   ControlCore core(p);
   std::int64_t t = at(3.0);
   engage(core, t, 0.2, 0.0, path_at(0, 0.3, 0.0, 0.0));
