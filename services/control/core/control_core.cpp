@@ -91,14 +91,17 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
     // Dead man: everything zero at once, and any later re-engagement starts from w_b = 0.
     sigma_ = 0.0;
     source_ = LawSource::kNone;
+    drift_m_s_ = 0.0;
     out.command.mode = mode_;
     out.status.mode = mode_;
     out.status.reason = AssistReason::kDeadman;
     return out;
   }
   const OperatorSample& op = *in.op;
+  const Mode mode_before = mode_;
   if (op.mode_request == ModeRequest::kMc) mode_ = Mode::kMc;
   if (op.mode_request == ModeRequest::kCc) mode_ = Mode::kCc;
+  if (mode_ != mode_before) drift_m_s_ = 0.0;  // issue 15: a new trial, a new estimate
   const double V = op.speed_m_s;
 
   const bool path_fresh =

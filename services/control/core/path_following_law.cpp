@@ -103,8 +103,15 @@ LawOutput path_following_law(const LawInput& in, const ControlParams& p) {
   return out;
 }
 
+namespace {
+constexpr double kDriftAdaptMaxE2M = 0.15;  // m
+}  // namespace
+
 double drift_update(double d_m_s, double e2_m, double speed_m_s, double dt_s, const ControlParams& p) {
   if (p.drift_gain_1_s2 <= 0.0 || std::abs(speed_m_s) < p.drift_min_speed_m_s || !(dt_s > 0.0)) return d_m_s;
+  // Only near the path, where the linear analysis holds: a transient (a reset vehicle, a
+  // path found again far off) must not wind the estimate up.
+  if (std::abs(e2_m) > kDriftAdaptMaxE2M) return d_m_s;
   return std::clamp(d_m_s - dt_s * p.drift_gain_1_s2 * e2_m, -p.drift_max_m_s, p.drift_max_m_s);
 }
 

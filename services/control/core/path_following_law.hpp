@@ -70,7 +70,7 @@ struct LawOutput {
 LawOutput path_following_law(const LawInput& in, const ControlParams& p);
 
 /// issue 15: one step of the lateral drift estimate, d' = -k_d e2 over dt (clamped to
-/// +-drift_max; unchanged when |V| < drift_min_speed or k_d = 0). The command's lateral
+/// +-drift_max; unchanged when |V| < drift_min_speed, |e2| > 0.15 m or k_d = 0). The command's lateral
 /// velocity is V sin beta - d, so that the velocity over ground is V (cos beta, sin beta)
 /// once d equals the current's lateral component (README "Water current").
 double drift_update(double d_m_s, double e2_m, double speed_m_s, double dt_s, const ControlParams& p);
