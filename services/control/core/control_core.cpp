@@ -156,9 +156,8 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
 
   const double beta = wb * law.beta_rad;
   double v_xi = V * std::cos(beta);
-  // The drift estimate is the current, not path guidance: in CC it stays applied while the
-  // assistance is off or fading (through a gap the current keeps pushing).
-  double v_eta = V * std::sin(beta) - (mode_ == Mode::kCc ? drift_m_s_ : 0.0);
+  // Applied with the blend like beta: without assistance no lateral motion is commanded.
+  double v_eta = V * std::sin(beta) - wb * drift_m_s_;
   const double v_big = std::max(std::abs(v_xi), std::abs(v_eta));
   if (v_big > p.v_max_m_s) {
     v_xi *= p.v_max_m_s / v_big;

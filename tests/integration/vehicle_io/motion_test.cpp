@@ -31,7 +31,10 @@ struct Cruising {
   dds::Participant pp{dds::resolve_domain(std::nullopt)};
   Collector<Truth> truth{pp, dds::topics::kSimTruth};
   Collector<State> state{pp, dds::topics::kVehicleState};
-  std::unique_ptr<cohelm::testing::Process> vio{start_vehicle_io()};
+  // The ideal velocity sensor: these tests measure the simulator's velocity tracking, not
+  // the sensing of a stock BlueROV2 (issue 15's default none drifts by ~0.01 m/s).
+  std::unique_ptr<cohelm::testing::Process> vio{
+      start_vehicle_io({"--set", "sim.velocity_sensor.kind=ideal"})};
   CommandStream cmd{pp};
 };
 
@@ -87,7 +90,7 @@ TEST(VehicleIoMotion, ForwardCommandMovesTruthAtThatSpeed) {
 TEST(VehicleIoMotion, RateFactorRunsTheSimulationFaster) {
   dds::Participant pp(dds::resolve_domain(std::nullopt));
   Collector<Truth> truth(pp, dds::topics::kSimTruth);
-  auto vio = start_vehicle_io({"--rate-factor", "4"});
+  auto vio = start_vehicle_io({"--rate-factor", "4", "--set", "sim.velocity_sensor.kind=ideal"});
   CommandStream cmd(pp);
   ASSERT_TRUE(cmd.wait_matched(10.0));
   cmd.set(0.2);
@@ -187,7 +190,8 @@ TEST(VehicleIoMotion, TrialStartResetsThePoseAndWaitsForFreshCommands) {
   Collector<State> state(pp, dds::topics::kVehicleState);
   dds::Writer<cohelm_mission_TrialEvent> events(pp, std::string(dds::topics::kTrialEvent),
                                                 dds::Profile::Latched, {});
-  auto vio = start_vehicle_io();
+  // Ideal velocity sensor: at rest after the reset means exactly at rest (issue 15's none drifts).
+  auto vio = start_vehicle_io({"--set", "sim.velocity_sensor.kind=ideal"});
   CommandStream cmd(pp);
   ASSERT_TRUE(cmd.wait_matched(10.0));
   auto at_start = [](const Truth& t) {
