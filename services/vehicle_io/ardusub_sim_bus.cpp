@@ -15,10 +15,14 @@ StandInBus::StandInBus(std::optional<int> domain, const scenario::Scenario& sc)
 
 void StandInBus::publish_truth(const ardusub_sim::StandIn& v, std::int64_t now_ns) {
   const auto& b = v.body();
-  const scenario::Truth t = sc_.truth(b.pose, s_hint_);
-  s_hint_ = t.s_m;
-  goal_ = goal_ || t.s_m >= sc_.goal_s_m;
+  const std::optional<scenario::Truth> tracked = tracker_.update(sc_, b.pose);
+  if (tracked) {
+    last_ = *tracked;
+    goal_ = goal_ || tracker_.at_goal(sc_, *tracked, b.pose);
+  }
+  const scenario::Truth& t = last_;
   GroundTruth g;
+  g.has_reference = tracked.has_value();
   g.time_s = v.time_s();
   g.pose = b.pose;
   g.u_m_s = b.nu.u_m_s;
@@ -50,7 +54,8 @@ bool StandInBus::trial_started() {
 }
 
 void StandInBus::reset() {
-  s_hint_.reset();
+  tracker_.reset();
+  last_ = {};
   goal_ = false;
 }
 

@@ -32,7 +32,8 @@ class StandInBus {
   dds::QosConfig qos_{};
   dds::Writer<cohelm_sim_SimTruth> truth_w_;
   dds::Reader<cohelm_mission_TrialEvent> events_r_;
-  std::optional<double> s_hint_;
+  scenario::TruthTracker tracker_;  // the reference followed along the path (no jump to a far crossing)
+  scenario::Truth last_{};          // held while there is no reference
   bool goal_{false};
   bool have_start_{false};
   std::int64_t last_start_stamp_{0};

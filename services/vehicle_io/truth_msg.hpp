@@ -30,6 +30,7 @@ inline cohelm_sim_SimTruth to_truth_msg(const GroundTruth& t, std::int64_t stamp
   s.thrust_n_1 = t.thrust_n[1];
   s.thrust_n_2 = t.thrust_n[2];
   s.thrust_n_3 = t.thrust_n[3];
+  s.has_reference = t.has_reference;
   return s;
 }
 

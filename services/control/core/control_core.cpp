@@ -91,14 +91,17 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
     // Dead man: everything zero at once, and any later re-engagement starts from w_b = 0.
     sigma_ = 0.0;
     source_ = LawSource::kNone;
+    drift_m_s_ = 0.0;
     out.command.mode = mode_;
     out.status.mode = mode_;
     out.status.reason = AssistReason::kDeadman;
     return out;
   }
   const OperatorSample& op = *in.op;
+  const Mode mode_before = mode_;
   if (op.mode_request == ModeRequest::kMc) mode_ = Mode::kMc;
   if (op.mode_request == ModeRequest::kCc) mode_ = Mode::kCc;
+  if (mode_ != mode_before) drift_m_s_ = 0.0;  // issue 15: a new trial, a new estimate
   const double V = op.speed_m_s;
 
   const bool path_fresh =
@@ -147,10 +150,14 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
     law_in.speed_m_s = V;
   }
   const double wb = blend_profile(sigma_);
+  // issue 15: the drift estimate adapts on live errors while the assistance acts, and is
+  // held otherwise.
+  if (source_ == LawSource::kLive && wanted) drift_m_s_ = drift_update(drift_m_s_, law_in.e2_m, V, dt_s, p);
 
   const double beta = wb * law.beta_rad;
   double v_xi = V * std::cos(beta);
-  double v_eta = V * std::sin(beta);
+  // Applied with the blend like beta: without assistance no lateral motion is commanded.
+  double v_eta = V * std::sin(beta) - wb * drift_m_s_;
   const double v_big = std::max(std::abs(v_xi), std::abs(v_eta));
   if (v_big > p.v_max_m_s) {
     v_xi *= p.v_max_m_s / v_big;
