@@ -77,18 +77,28 @@ const Entry* Binder::find(const std::string& key) const {
   return nullptr;
 }
 
-void Binder::num(const std::string& key, double& field, double min, double max, const std::string& unit,
-                 const std::string& doc) {
+void Binder::number(const std::string& key, double& field, double min, double max, bool open_min,
+                    const std::string& unit, const std::string& doc) {
   double* f = &field;
-  add({key, "number", "[" + fmt_num(min) + ", " + fmt_num(max) + "]", unit, doc, fmt_num(field),
-       [f, min, max, key](const YAML::Node& n, const std::string& where) {
+  const std::string range = (open_min ? "(" : "[") + fmt_num(min) + ", " + fmt_num(max) + "]";
+  add({key, "number", range, unit, doc, fmt_num(field),
+       [f, min, max, open_min, range, key](const YAML::Node& n, const std::string& where) {
          const std::string w = where_of(where, key);
          const double v = as_number(n, w);
-         if (!std::isfinite(v) || v < min || v > max)
-           throw ConfigError(w + ": " + fmt_num(v) + " is out of range [" + fmt_num(min) + ", " +
-                             fmt_num(max) + "]");
+         if (!std::isfinite(v) || v < min || (open_min && v <= min) || v > max)
+           throw ConfigError(w + ": " + fmt_num(v) + " is out of range " + range);
          *f = v;
        }});
+}
+
+void Binder::num(const std::string& key, double& field, double min, double max, const std::string& unit,
+                 const std::string& doc) {
+  number(key, field, min, max, false, unit, doc);
+}
+
+void Binder::positive(const std::string& key, double& field, double max, const std::string& unit,
+                      const std::string& doc) {
+  number(key, field, 0.0, max, true, unit, doc);
 }
 
 void Binder::integer(const std::string& key, int64_t& field, int64_t min, int64_t max,

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "common/config/key_error.hpp"
+
 namespace YAML {
 class Node;
 }
@@ -42,6 +44,9 @@ class Binder {
  public:
   void num(const std::string& key, double& field, double min, double max, const std::string& unit,
            const std::string& doc);
+  /// A number in (0, max]: a lower bound open at zero.
+  void positive(const std::string& key, double& field, double max, const std::string& unit,
+                const std::string& doc);
   void integer(const std::string& key, int64_t& field, int64_t min, int64_t max, const std::string& unit,
                const std::string& doc);
   void integer(const std::string& key, int& field, int min, int max, const std::string& unit,
@@ -55,6 +60,8 @@ class Binder {
   const Entry* find(const std::string& key) const;
 
  private:
+  void number(const std::string& key, double& field, double min, double max, bool open_min,
+              const std::string& unit, const std::string& doc);
   void add(Entry e);
   std::vector<Entry> entries_;
 };

@@ -1,6 +1,7 @@
 #include "common/dds/topics.hpp"
 
 #include <array>
+#include <stdexcept>
 
 #include "common/config/config.hpp"
 
@@ -33,6 +34,12 @@ const Info* find(std::string_view name) {
     if (i.name == name) return &i;
   }
   return nullptr;
+}
+
+Profile profile_of(std::string_view default_name) {
+  const Info* i = find(default_name);
+  if (i == nullptr) throw std::logic_error("not a topic of the table: " + std::string(default_name));
+  return i->profile;
 }
 
 std::string configured(const Names& n, std::string_view d) {

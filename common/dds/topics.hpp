@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "common/dds/qos.hpp"
+#include "common/dds/qos_config.hpp"
 
 namespace cohelm::config {
 class Binder;
@@ -58,5 +58,8 @@ struct Info {
 const Info* all(std::size_t& count);
 /// The entry for a default topic name, or nullptr.
 const Info* find(std::string_view name);
+/// The QoS profile of a default topic (one of the k* names above). Throws std::logic_error
+/// for a name not in the table (a programming error; set-up only).
+Profile profile_of(std::string_view default_name);
 
 }  // namespace cohelm::dds::topics

@@ -12,14 +12,6 @@
 
 namespace cohelm::runtime {
 
-int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-
-double mono_s() { return static_cast<double>(mono_ns()) * 1e-9; }
-
 Context::Context(std::string name, dds_domainid_t domain, std::shared_ptr<spdlog::logger> log,
                  const dds::SecurityOptions& security)
     : name_(std::move(name)), log_(std::move(log)), pp_(domain, security), stop_gc_(pp_) {}
@@ -40,33 +32,6 @@ void Context::ready() {
     log_->info("ready (domain {}){}", pp_.domain(), sec);
   }
   log_->flush();
-}
-
-RateLoop::RateLoop(double rate_hz)
-    : period_s_(1.0 / rate_hz),
-      period_ns_(static_cast<int64_t>(1e9 / rate_hz)),
-      next_ns_(mono_ns() + period_ns_),
-      cycle_start_ns_(mono_ns()) {}
-
-bool RateLoop::next(const Context& ctx) {
-  const int64_t end = mono_ns();
-  const double work_ms = static_cast<double>(end - cycle_start_ns_) * 1e-6;
-  ++stats_.cycles;
-  stats_.work_max_ms = std::max(stats_.work_max_ms, work_ms);
-  stats_.work_mean_ms += (work_ms - stats_.work_mean_ms) / static_cast<double>(stats_.cycles);
-  if (work_ms > period_s_ * 1e3) ++stats_.overruns;
-  if (end > next_ns_) {
-    // Overran: start the next period now instead of running several cycles back to back.
-    next_ns_ = end;
-  }
-  timespec ts{static_cast<time_t>(next_ns_ / 1000000000LL), static_cast<long>(next_ns_ % 1000000000LL)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-  const int64_t woke = mono_ns();
-  stats_.late_max_ms = std::max(stats_.late_max_ms, static_cast<double>(woke - next_ns_) * 1e-6);
-  next_ns_ += period_ns_;
-  cycle_start_ns_ = woke;
-  return !ctx.stopping();
 }
 
 std::string default_config_path(const std::string& service) {

@@ -23,6 +23,7 @@
 #include "common/config/config.hpp"
 #include "common/dds/participant.hpp"
 #include "common/dds/waitset.hpp"
+#include "common/runtime/loop_timing.hpp"
 
 namespace cohelm::runtime {
 
@@ -55,38 +56,25 @@ class Context {
   bool ready_logged_{false};
 };
 
-/// Cycle-time statistics of a loop: work time per cycle and lateness of wake-ups.
-struct CycleStats {
-  uint64_t cycles{0};
-  uint64_t overruns{0};      ///< cycles whose work took longer than the period
-  double work_max_ms{0.0};   ///< longest work time since the last reset_window()
-  double work_mean_ms{0.0};  ///< mean work time since start
-  double late_max_ms{0.0};   ///< largest wake-up lateness since the last reset_window()
-  void reset_window() { work_max_ms = late_max_ms = 0.0; }
-};
-
-/// A fixed-rate loop on CLOCK_MONOTONIC with absolute deadlines (no drift). Not thread-safe.
+/// A fixed-rate loop on CLOCK_MONOTONIC with absolute deadlines (no drift): a DeadlineLoop
+/// (loop_timing.hpp) that stops with the service. Not thread-safe.
 class RateLoop {
  public:
-  explicit RateLoop(double rate_hz);
+  explicit RateLoop(double rate_hz) : loop_(rate_hz) {}
   /// Marks the end of this cycle's work, sleeps until the next period and returns
   /// false when the service is stopping. After an overrun it re-phases rather than bursting.
-  bool next(const Context& ctx);
-  double period_s() const { return period_s_; }
-  const CycleStats& stats() const { return stats_; }
-  CycleStats& stats() { return stats_; }
+  bool next(const Context& ctx) {
+    loop_.done();
+    loop_.wait();
+    return !ctx.stopping();
+  }
+  double period_s() const { return loop_.period_s(); }
+  const CycleStats& stats() const { return loop_.stats(); }
+  CycleStats& stats() { return loop_.stats(); }
 
  private:
-  double period_s_;
-  int64_t period_ns_;
-  int64_t next_ns_;
-  int64_t cycle_start_ns_;
-  CycleStats stats_;
+  DeadlineLoop loop_;
 };
-
-/// Seconds of CLOCK_MONOTONIC.
-double mono_s();
-int64_t mono_ns();
 
 /// The options every service shares, parsed by service_main.
 struct CommonOptions {

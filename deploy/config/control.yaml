@@ -7,20 +7,20 @@ control:
   depth_setpoint_m: -1  # [-1, 300] m; depth setpoint sent with every command, positive down; < 0 sends -1: hold the current depth
   fault_log_quiet_s: 1  # [0.05, 600] s; a rejected-input fault (topic, kind, field) is logged once per burst; a burst ends after this long without that fault (every dropped sample is counted in status.inputs_dropped)
 law:
-  k2_1_m2: 1  # [0, 100] 1/m^2; K2, weight of e2^2 in V0 = K2 e2^2/2 + K3 e3^2/2 (> 0)
-  k3_1_rad2: 1  # [0, 100] 1/rad^2; K3, weight of e3^2 in V0 (> 0)
-  c0_1_s: 1  # [0, 100] 1/s; c0 of the Sontag-type gain p; heading gain near the path (> 0)
-  alpha_1_m: 6  # [0, 50] 1/m; alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path (> 0)
-  beta_max_rad: 0.8  # [0, 1.5] rad; limit of |beta| (> 0)
+  k2_1_m2: 1  # (0, 100] 1/m^2; K2, weight of e2^2 in V0 = K2 e2^2/2 + K3 e3^2/2
+  k3_1_rad2: 1  # (0, 100] 1/rad^2; K3, weight of e3^2 in V0
+  c0_1_s: 1  # (0, 100] 1/s; c0 of the Sontag-type gain p; heading gain near the path
+  alpha_1_m: 6  # (0, 50] 1/m; alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path
+  beta_max_rad: 0.8  # (0, 1.5] rad; limit of |beta|
   curvature_feedforward: true  # true or false; add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)
   feedforward_fade_rad: 0.3  # [0.01, 0.7803981634] rad; the feedforward fades out over this last part of the e3 range of D; at most (pi/2 - e3_margin_rad)/2
   e3_margin_rad: 0.1  # [0.01, 1] rad; the law is evaluated with |e3| clamped to pi/2 - e3_margin_rad (domain D)
   curvature_margin: 0.2  # [0.01, 0.9] 1; the law is evaluated with e2 clamped so that 1 + rho e2 / cos e3 >= this (domain D)
 limits:
-  v_max_m_s: 0.35  # [0, 2] m/s; limit of |v_xi| and |v_eta|; the translation is scaled keeping its direction (> 0)
-  omega_max_rad_s: 0.5  # [0, 3] rad/s; limit of |omega| and |u|, and the saturation value of h (> 0)
+  v_max_m_s: 0.35  # (0, 2] m/s; limit of |v_xi| and |v_eta|; the translation is scaled keeping its direction
+  omega_max_rad_s: 0.5  # (0, 3] rad/s; limit of |omega| and |u|, and the saturation value of h
 stick:
-  phi_max_rad: 0.35  # [0, 1.5] rad; lateral stick angle at which h reaches omega_max (> 0)
+  phi_max_rad: 0.35  # (0, 1.5] rad; lateral stick angle at which h reaches omega_max
   phi_deadband_rad: 0.02  # [0, 0.75] rad; |phi_y| below this gives h = 0; at most phi_max_rad / 2
   stick_rounding: 0.2  # [0.01, 0.5] 1; fraction of the live travel rounded quadratically at each end of h
 guidance:
@@ -28,18 +28,18 @@ guidance:
   guidance_kp_n_rad: 4  # [0, 100] N/rad; guidance stiffness toward phi_d, scaled by the blend weight
   guidance_kd_n_s_rad: 0.1  # [0, 10] N s/rad; guidance damping of the stick rate, scaled by the blend weight
 timeouts:
-  operator_timeout_s: 0.2  # [0, 5] s; operator input received longer ago than this: dead man, zero command (> 0)
-  path_timeout_s: 0.3  # [0, 5] s; path observation received longer ago than this: assistance off, reason PATH_STALE (> 0)
-  vehicle_timeout_s: 0.5  # [0, 10] s; vehicle state received longer ago than this: assistance off, reason NO_VEHICLE (> 0)
+  operator_timeout_s: 0.2  # (0, 5] s; operator input received longer ago than this: dead man, zero command
+  path_timeout_s: 0.3  # (0, 5] s; path observation received longer ago than this: assistance off, reason PATH_STALE
+  vehicle_timeout_s: 0.5  # (0, 10] s; vehicle state received longer ago than this: assistance off, reason NO_VEHICLE
   future_tolerance_s: 0.05  # [0, 1] s; a sample stamped further ahead than this counts as stale (the node stamps by receive time)
 blend:
   blend_time_s: 1  # [0, 10] s; assistance weight 0 -> 1 over this time after (re-)engaging; 0 switches at once
   fade_out_s: 0.3  # [0, 5] s; assistance weight 1 -> 0 over this time when it turns off; 0 switches at once
-  dt_max_s: 0.1  # [0, 1] s; longest time step the blend advances by in one cycle (> 0)
+  dt_max_s: 0.1  # (0, 1] s; longest time step the blend advances by in one cycle
 inputs:
-  speed_input_max_m_s: 1  # [0, 5] m/s; |OperatorInput.speed_m_s| accepted; larger is dropped (> 0)
-  e2_input_max_m: 2  # [0, 20] m; |PathObservation.e2_m| accepted on a valid observation (> 0)
-  rho_input_max_1_m: 10  # [0, 100] 1/m; |PathObservation.rho_1_m| accepted on a valid observation (> 0)
+  speed_input_max_m_s: 1  # (0, 5] m/s; |OperatorInput.speed_m_s| accepted; larger is dropped
+  e2_input_max_m: 2  # (0, 20] m; |PathObservation.e2_m| accepted on a valid observation
+  rho_input_max_1_m: 10  # (0, 100] 1/m; |PathObservation.rho_1_m| accepted on a valid observation
   phi_input_max_rad: 1.5  # [0, 3.2] rad; |OperatorInput.phi_y_rad| accepted; at least phi_max_rad
 dds:
   command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it

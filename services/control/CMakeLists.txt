@@ -1,4 +1,4 @@
-# The control service: the pure core (control_core, no DDS) and the node around it.
+# The control service: the pure core (control_core, no DDS), its configuration and the node.
 cohelm_library(control_core
   SOURCES
     core/control_core.cpp
@@ -6,7 +6,10 @@ cohelm_library(control_core
     core/path_following_law.cpp
     core/stick_map.cpp
   PUBLIC_LIBS cohelm_geometry cohelm_stickmap)
-# The node as a library too: the trial runner loads control.yaml through the same describe()
-# so a lockstep study runs with the parameters the live service uses.
-cohelm_library(control_node SOURCES control_node.cpp PUBLIC_LIBS control_core cohelm_runtime cohelm_dds)
+# Config, describe() and the mapping to ControlParams, without DDS: the node and the trial
+# runner (which loads control.yaml the same way, so a lockstep study runs with the
+# parameters the live service uses) link it.
+cohelm_library(control_config SOURCES control_config.cpp
+  PUBLIC_LIBS control_core cohelm_config cohelm_dds_config)
+cohelm_library(control_node SOURCES control_node.cpp PUBLIC_LIBS control_config cohelm_runtime cohelm_dds)
 cohelm_executable(control SOURCES main.cpp LIBS control_node)

@@ -16,136 +16,12 @@
 #include <vector>
 
 #include "common/dds/json.hpp"
+#include "common/dds/text.hpp"
 #include "common/dds/typed.hpp"
 #include "common/geometry/frames.hpp"
 #include "services/control/core/control_core.hpp"
 
 namespace cohelm::control {
-
-void describe(config::Binder& b, Config& c) {
-  b.num("control.rate_hz", c.rate_hz, 5.0, 500.0, "Hz",
-        "floor rate of the control step: a step (and command, guidance, status) at least this often even "
-        "without new input; the period must be at most half of timeouts.operator_timeout_s");
-  b.num("control.max_rate_hz", c.max_rate_hz, 5.0, 2000.0, "Hz",
-        "ceiling of the step and publication rate: a new path observation or operator input triggers a "
-        "step at once unless the last one is less than 1/max_rate_hz ago; at least rate_hz (equal: purely "
-        "periodic)");
-  b.text("control.default_mode", c.default_mode,
-         "mode after start; OperatorInput.mode_request switches it at run time", {"mc", "cc"});
-  b.num("control.depth_setpoint_m", c.depth_setpoint_m, -1.0, 300.0, "m",
-        "depth setpoint sent with every command, positive down; < 0 sends -1: hold the current depth");
-  b.num("control.fault_log_quiet_s", c.fault_log_quiet_s, 0.05, 600.0, "s",
-        "a rejected-input fault (topic, kind, field) is logged once per burst; a burst ends after this long "
-        "without that fault (every dropped sample is counted in status.inputs_dropped)");
-
-  // Each key's last part is the ControlParams field, so that validate_params() messages
-  // and the core README name the same thing. Bounds marked (> 0) are open at 0:
-  // core_params() rejects 0 with the key's name.
-  ControlParams& p = c.law;
-  b.num("law.k2_1_m2", p.k2_1_m2, 0.0, 100.0, "1/m^2",
-        "K2, weight of e2^2 in V0 = K2 e2^2/2 + K3 e3^2/2 (> 0)");
-  b.num("law.k3_1_rad2", p.k3_1_rad2, 0.0, 100.0, "1/rad^2", "K3, weight of e3^2 in V0 (> 0)");
-  b.num("law.c0_1_s", p.c0_1_s, 0.0, 100.0, "1/s",
-        "c0 of the Sontag-type gain p; heading gain near the path (> 0)");
-  b.num("law.alpha_1_m", p.alpha_1_m, 0.0, 50.0, "1/m",
-        "alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path (> 0)");
-  b.num("law.beta_max_rad", p.beta_max_rad, 0.0, 1.5, "rad", "limit of |beta| (> 0)");
-  b.flag("law.curvature_feedforward", p.curvature_feedforward,
-         "add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)");
-  b.num(
-      "law.feedforward_fade_rad", p.feedforward_fade_rad, 0.01, 0.5 * (0.5 * geometry::kPi - 0.01), "rad",
-      "the feedforward fades out over this last part of the e3 range of D; at most (pi/2 - e3_margin_rad)/2");
-  b.num("law.e3_margin_rad", p.e3_margin_rad, 0.01, 1.0, "rad",
-        "the law is evaluated with |e3| clamped to pi/2 - e3_margin_rad (domain D)");
-  b.num("law.curvature_margin", p.curvature_margin, 0.01, 0.9, "1",
-        "the law is evaluated with e2 clamped so that 1 + rho e2 / cos e3 >= this (domain D)");
-
-  b.num("limits.v_max_m_s", p.v_max_m_s, 0.0, 2.0, "m/s",
-        "limit of |v_xi| and |v_eta|; the translation is scaled keeping its direction (> 0)");
-  b.num("limits.omega_max_rad_s", p.omega_max_rad_s, 0.0, 3.0, "rad/s",
-        "limit of |omega| and |u|, and the saturation value of h (> 0)");
-
-  b.num("stick.phi_max_rad", p.phi_max_rad, 0.0, 1.5, "rad",
-        "lateral stick angle at which h reaches omega_max (> 0)");
-  b.num("stick.phi_deadband_rad", p.phi_deadband_rad, 0.0, 0.75, "rad",
-        "|phi_y| below this gives h = 0; at most phi_max_rad / 2");
-  b.num("stick.stick_rounding", p.stick_rounding, 0.01, 0.5, "1",
-        "fraction of the live travel rounded quadratically at each end of h");
-
-  b.num("guidance.guidance_bridge_rad_s", p.guidance_bridge_rad_s, 0.0, 0.3, "rad/s",
-        "|u| below this maps to a straight ramp of stick targets (continuous phi_d at u = 0); at most "
-        "omega_max_rad_s / 10; 0: exact inverse");
-  b.num("guidance.guidance_kp_n_rad", p.guidance_kp_n_rad, 0.0, 100.0, "N/rad",
-        "guidance stiffness toward phi_d, scaled by the blend weight");
-  b.num("guidance.guidance_kd_n_s_rad", p.guidance_kd_n_s_rad, 0.0, 10.0, "N s/rad",
-        "guidance damping of the stick rate, scaled by the blend weight");
-
-  b.num("timeouts.operator_timeout_s", p.operator_timeout_s, 0.0, 5.0, "s",
-        "operator input received longer ago than this: dead man, zero command (> 0)");
-  b.num("timeouts.path_timeout_s", p.path_timeout_s, 0.0, 5.0, "s",
-        "path observation received longer ago than this: assistance off, reason PATH_STALE (> 0)");
-  b.num("timeouts.vehicle_timeout_s", p.vehicle_timeout_s, 0.0, 10.0, "s",
-        "vehicle state received longer ago than this: assistance off, reason NO_VEHICLE (> 0)");
-  b.num("timeouts.future_tolerance_s", p.future_tolerance_s, 0.0, 1.0, "s",
-        "a sample stamped further ahead than this counts as stale (the node stamps by receive time)");
-
-  b.num("blend.blend_time_s", p.blend_time_s, 0.0, 10.0, "s",
-        "assistance weight 0 -> 1 over this time after (re-)engaging; 0 switches at once");
-  b.num("blend.fade_out_s", p.fade_out_s, 0.0, 5.0, "s",
-        "assistance weight 1 -> 0 over this time when it turns off; 0 switches at once");
-  b.num("blend.dt_max_s", p.dt_max_s, 0.0, 1.0, "s",
-        "longest time step the blend advances by in one cycle (> 0)");
-
-  b.num("inputs.speed_input_max_m_s", p.speed_input_max_m_s, 0.0, 5.0, "m/s",
-        "|OperatorInput.speed_m_s| accepted; larger is dropped (> 0)");
-  b.num("inputs.e2_input_max_m", p.e2_input_max_m, 0.0, 20.0, "m",
-        "|PathObservation.e2_m| accepted on a valid observation (> 0)");
-  b.num("inputs.rho_input_max_1_m", p.rho_input_max_1_m, 0.0, 100.0, "1/m",
-        "|PathObservation.rho_1_m| accepted on a valid observation (> 0)");
-  b.num("inputs.phi_input_max_rad", p.phi_input_max_rad, 0.0, 3.2, "rad",
-        "|OperatorInput.phi_y_rad| accepted; at least phi_max_rad");
-
-  dds::describe(b, c.qos);
-  dds::topics::describe(b, c.topics);
-}
-
-namespace {
-
-// The key that binds a ControlParams field (keys end in ".<field>").
-std::string key_of_field(const std::string& field) {
-  Config scratch;
-  config::Binder b;
-  describe(b, scratch);
-  for (const config::Entry& e : b.entries()) {
-    const std::size_t dot = e.key.rfind('.');
-    if (dot != std::string::npos && e.key.compare(dot + 1, std::string::npos, field) == 0) return e.key;
-  }
-  return field;
-}
-
-}  // namespace
-
-ControlParams core_params(const Config& c) {
-  ControlParams p = c.law;
-  p.initial_mode = c.default_mode == "cc" ? Mode::kCc : Mode::kMc;
-  const std::string err = validate_params(p);
-  if (!err.empty()) {
-    const std::size_t colon = err.find(':');
-    const std::string field = err.substr(0, colon);
-    throw config::ConfigError(key_of_field(field) + (colon == std::string::npos ? err : err.substr(colon)));
-  }
-  // The dead man can only act on cycle boundaries: at least two cycles per timeout.
-  if (1.0 / c.rate_hz > 0.5 * p.operator_timeout_s) {
-    throw config::ConfigError("control.rate_hz: " + std::to_string(c.rate_hz) +
-                              " Hz is too slow for timeouts.operator_timeout_s = " +
-                              std::to_string(p.operator_timeout_s) + " s (period at most half the timeout)");
-  }
-  if (c.max_rate_hz < c.rate_hz) {
-    throw config::ConfigError("control.max_rate_hz: " + std::to_string(c.max_rate_hz) +
-                              " Hz is below control.rate_hz = " + std::to_string(c.rate_hz) + " Hz");
-  }
-  return p;
-}
 
 namespace {
 
@@ -288,12 +164,7 @@ class ControlNode {
   void account_cycle(std::int64_t start_ns, double now_s, std::int64_t period_ns) {
     const std::int64_t end_ns = runtime::mono_ns();
     const double work_ms = static_cast<double>(end_ns - start_ns) * 1e-6;
-    if (start_ns - window_start_ns_ >= 1'000'000'000) {
-      prev_window_max_ms_ = window_max_ms_;
-      window_max_ms_ = 0.0;
-      window_start_ns_ = start_ns;
-    }
-    window_max_ms_ = std::max(window_max_ms_, work_ms);
+    work_window_.add(start_ns, work_ms);
     if (end_ns - start_ns > period_ns) {
       ++overruns_;
       if (bursts_.first_of_burst({Source::kLoop, InputFault::kNone, "cycle"}, now_s)) {
@@ -380,8 +251,8 @@ class ControlNode {
     for (std::uint32_t i = 0; i < m.tags._length; ++i)
       k_max = std::max(k_max, std::abs(m.tags._buffer[i].curvature_1_m));
     ctx_.log().info("{} '{}': {} segments, {:.2f} m, {} tags, largest |curvature| {:.3f} 1/m",
-                    cfg_.topics.mission_path, std::string(m.name, strnlen(m.name, sizeof m.name)),
-                    m.segments._length, length_m, m.tags._length, k_max);
+                    cfg_.topics.mission_path, dds::text_of(m.name), m.segments._length, length_m,
+                    m.tags._length, k_max);
     if (k_max > p.rho_input_max_1_m) {
       ctx_.log().warn(
           "the path's curvature {:.3f} 1/m exceeds inputs.rho_input_max_1_m = {}: observations on its "
@@ -469,7 +340,7 @@ class ControlNode {
     st.e3_rad = s.e3_rad;
     st.rho_1_m = s.rho_1_m;
     st.inputs_dropped = dropped_;
-    st.cycle_max_ms = std::max(window_max_ms_, prev_window_max_ms_);
+    st.cycle_max_ms = work_window_.recent();
 
     // Write all three even when one fails.
     bool ok = cmd_w_.write(cmd);
@@ -515,9 +386,7 @@ class ControlNode {
   std::uint32_t seq_{0};
   std::int64_t path_frame_stamp_ns_{0};  // frame_stamp_ns / frame_seq of in_.path
   std::uint32_t path_frame_seq_{0};
-  std::int64_t window_start_ns_{0};  // cycle_max_ms: one-second windows of step work time
-  double window_max_ms_{0.0};
-  double prev_window_max_ms_{0.0};
+  runtime::WindowMax work_window_;  // cycle_max_ms: one-second windows of step work time
   std::uint64_t overruns_{0};
   std::optional<Mode> last_mode_;
   std::optional<AssistReason> last_reason_;

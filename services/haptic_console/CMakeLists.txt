@@ -13,9 +13,16 @@ cohelm_library(haptic_console_display
   PUBLIC_LIBS cohelm_geometry opencv_core Threads::Threads
   PRIVATE_LIBS opencv_imgproc opencv_imgcodecs opencv_highgui fmt::fmt)
 
-# The node: threads, DDS I/O, config.
+# Config, describe(), validate() and the core's parameters, without DDS, SDL or HighGUI
+# (the device and display parameter structs come from their headers; opencv_core for
+# display.hpp's types): the node and the trial runner link it.
+cohelm_library(haptic_console_config
+  SOURCES haptic_console_config.cpp
+  PUBLIC_LIBS haptic_console_core cohelm_config cohelm_dds_config cohelm_geometry opencv_core)
+
+# The node: threads, DDS I/O.
 cohelm_library(haptic_console_node
   SOURCES console_node.cpp
-  PUBLIC_LIBS haptic_console_devices haptic_console_display cohelm_runtime cohelm_dds cohelm_config)
+  PUBLIC_LIBS haptic_console_config haptic_console_devices haptic_console_display cohelm_runtime cohelm_dds)
 
 cohelm_executable(haptic_console SOURCES main.cpp LIBS haptic_console_node)

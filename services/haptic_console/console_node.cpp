@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "common/dds/json.hpp"
+#include "common/dds/text.hpp"
 #include "common/dds/typed.hpp"
 #include "common/dds/waitset.hpp"
 #include "common/stickmap/guidance_range.hpp"
@@ -29,423 +30,32 @@
 
 namespace cohelm::haptic_console {
 
-// ---------------------------------------------------------------- configuration
-
-void describe(config::Binder& b, Config& c) {
-  b.text("console.device", c.device, "input device (--device overrides)", {"sim", "sdl"});
-  b.flag("console.display", c.display, "open the operator display window (--display overrides)");
-  b.text("console.default_mode", c.default_mode,
-         "mode requested in operator/input until a TRIAL_START or the mode button changes it",
-         {"mc", "cc", "none"});
-  b.num("console.publish_rate_hz", c.publish_rate_hz, 10.0, 500.0, "Hz", "operator/input publication rate");
-  b.num("console.fault_log_quiet_s", c.fault_log_quiet_s, 0.05, 600.0, "s",
-        "a rejected-input fault kind is logged once per burst; a burst ends after this long without it");
-  b.num("console.stats_period_s", c.stats_period_s, 0.0, 3600.0, "s",
-        "loop statistics log line every this long (0: only the summary at shutdown)");
-
-  b.num("loop.rate_hz", c.loop.rate_hz, 100.0, 4000.0, "Hz", "haptic loop rate");
-  b.num("loop.dt_max_s", c.loop.dt_max_s, 0.001, 0.1, "s",
-        "longest time step one cycle advances the device by after a late wake-up");
-  b.integer("loop.rt_priority", c.loop.rt_priority, 0, 99, "1",
-            "SCHED_FIFO priority of the loop thread; 0: normal scheduling (needs CAP_SYS_NICE when > 0)");
-  b.num("loop.status_timeout_s", c.loop.status_timeout_s, 0.05, 10.0, "s",
-        "control/status older than this counts as no assistance for the simulated operator");
-
-  StickParams& s = c.console.stick;
-  b.num("stick.inertia_kg_m2", s.inertia_kg_m2, 1e-5, 0.1, "kg m^2",
-        "simulated stick: grip + shaft + rotor inertia");
-  b.num("stick.grip_lever_m", s.grip_lever_m, 0.02, 0.3, "m", "simulated stick: pivot to grip");
-  b.num("stick.viscous_n_s_rad", s.viscous_n_s_rad, 0.0, 2.0, "N s/rad", "simulated stick: viscous friction");
-  b.num("stick.coulomb_n", s.coulomb_n, 0.0, 1.0, "N", "simulated stick: Coulomb friction level");
-  b.num("stick.coulomb_smoothing_rad_s", s.coulomb_smoothing_rad_s, 1e-4, 1.0, "rad/s",
-        "simulated stick: rate at which the Coulomb term reaches 76 % (tanh smoothing)");
-  b.num("stick.spring_n_rad", s.spring_n_rad, 0.0, 20.0, "N/rad",
-        "simulated stick: mechanical centring spring");
-
-  HapticParams& h = c.console.haptic;
-  b.num("haptic.force_max_n", h.force_max_n, 0.01, 10.0, "N", "motor force limit at the grip");
-  b.flag("haptic.use_guidance_gains", h.use_guidance_gains,
-         "stiffness and damping from the guidance message (clamped) instead of haptic.kp/kd");
-  b.num("haptic.kp_n_rad", h.kp_n_rad, 0.0, 100.0, "N/rad", "own guidance stiffness; at most kp_max_n_rad");
-  b.num("haptic.kd_n_s_rad", h.kd_n_s_rad, 0.0, 5.0, "N s/rad",
-        "own guidance damping; at most kd_max_n_s_rad");
-  b.num("haptic.kp_max_n_rad", h.kp_max_n_rad, 0.01, 100.0, "N/rad", "stiffest guidance rendered");
-  b.num("haptic.kd_max_n_s_rad", h.kd_max_n_s_rad, 0.01, 5.0, "N s/rad", "most guidance damping rendered");
-  b.num("haptic.kd_min_n_s_rad", h.kd_min_n_s_rad, 0.0, 5.0, "N s/rad",
-        "guidance damping floor; at most kd_max_n_s_rad");
-  b.flag("haptic.apply_blend", h.apply_blend, "weight the guidance by the message's blend as well");
-  b.num("haptic.centring_kp_n_rad", h.centring_kp_n_rad, 0.0, 40.0, "N/rad", "centring stiffness");
-  b.num("haptic.centring_kd_n_s_rad", h.centring_kd_n_s_rad, 0.0, 1.5, "N s/rad", "centring damping");
-  b.num("haptic.centring_force_max_n", h.centring_force_max_n, 0.0, 10.0, "N",
-        "centring force limit; at most force_max_n");
-  b.num("haptic.device_spring_comp_n_rad", h.device_spring_comp_n_rad, 0.0, 20.0, "N/rad",
-        "device spring cancelled at phi_d (= stick.spring_n_rad for the sim device)");
-  b.num("haptic.guidance_timeout_s", h.guidance_timeout_s, 0.02, 1.0, "s",
-        "guidance received longer ago than this is stale: no guidance force, only centring");
-  b.num("haptic.fade_time_s", h.fade_time_s, 0.01, 2.0, "s",
-        "guidance weight 0 -> 1 (or back) at the rate limit");
-  b.num("haptic.guidance_filter_tc_s", h.guidance_filter_tc_s, 0.0, 0.2, "s",
-        "low-pass time constant on phi_d and the gains (0: off)");
-
-  SpeedMapParams& sp = c.console.speed;
-  b.num("speed.deadband", sp.deadband, 0.0, 0.49, "1", "|stick_x| below this gives V = 0");
-  b.num("speed.v_forward_max_m_s", sp.v_forward_max_m_s, 0.001, 1.0, "m/s", "V at full forward stick");
-  b.num("speed.v_reverse_max_m_s", sp.v_reverse_max_m_s, 0.0, 1.0, "m/s",
-        "|V| at full reverse stick (0: no reversing)");
-  b.num("speed.expo", sp.expo, 0.0, 1.0, "1", "cubic share of the speed curve");
-
-  YawMapParams& y = c.console.yaw;
-  b.num("yaw.omega_max_rad_s", y.omega_max_rad_s, 0.001, 3.0, "rad/s",
-        "yaw rate at full travel; must equal control's limits.omega_max_rad_s");
-  b.num("yaw.phi_max_rad", y.phi_max_rad, 0.001, 1.0, "rad",
-        "full stick travel (also the simulated stick's stops); must equal control's stick.phi_max_rad");
-  b.num("yaw.phi_deadband_rad", y.phi_deadband_rad, 0.0, 0.5, "rad",
-        "dead band of h; below phi_max_rad / 2; must equal control's stick.phi_deadband_rad");
-  b.num("yaw.rounding_frac", y.rounding_frac, 0.0, 0.5, "1",
-        "share of the live travel rounded at each end of h; must equal control's stick.stick_rounding");
-
-  b.text("sim.hand", c.hand,
-         "sim device: the simulated operator's hand on the stick, or none (--hand overrides)",
-         {"operator", "none"});
-  b.num("sim.fixed_stick_x", c.sim.fixed_stick_x, -1.0, 1.0, "1",
-        "sim device, hand none: longitudinal stick position");
-  b.num("sim.truth_timeout_s", c.sim.truth_timeout_s, 0.01, 5.0, "s",
-        "sim/truth older than this: the simulated operator lets go of the stick");
-  b.integer("sim.participant", c.participant, 1, 100000, "1", "participant until a TRIAL_START names one");
-  b.integer("sim.population_seed", c.population_seed, 0, std::int64_t{1} << 53, "1",
-            "population seed until a TRIAL_START gives one");
-  b.integer("sim.trial_seed", c.trial_seed, 0, std::int64_t{1} << 53, "1",
-            "trial seed (-> the operator's noise seed) until a TRIAL_START gives one");
-
-  OperatorParams& o = c.op;
-  b.num("operator.reaction_delay_s", o.reaction_delay_s, 0.0, 1.5, "s",
-        "perceptual + central delay (drawn per participant)");
-  b.num("operator.perception_rate_hz", o.perception_rate_hz, 5.0, 1000.0, "Hz",
-        "rate at which it takes in the image");
-  b.num("operator.view_ahead_m", o.view_ahead_m, 0.01, 3.0, "m",
-        "view rectangle ahead of the vehicle origin");
-  b.num("operator.view_behind_m", o.view_behind_m, 0.01, 3.0, "m", "view rectangle behind");
-  b.num("operator.view_half_width_m", o.view_half_width_m, 0.01, 3.0, "m", "view rectangle half width");
-  b.num("operator.perception_noise_rad", o.perception_noise_rad, 0.0, 0.3, "rad",
-        "bearing reading noise (drawn)");
-  b.num("operator.perception_noise_tc_s", o.perception_noise_tc_s, 0.01, 10.0, "s",
-        "correlation time of that noise");
-  b.num("operator.preview_m", o.preview_m, 0.1, 3.0, "m",
-        "far aim point distance, at most view_ahead_m (drawn)");
-  b.num("operator.min_aim_m", o.min_aim_m, 0.02, 3.0, "m", "nearest usable aim point, at most preview_m");
-  b.num("operator.crossover_rad_s", o.crossover_rad_s, 0.1, 5.0, "rad/s",
-        "crossover gain on the aim bearing (drawn)");
-  b.num("operator.near_m", o.near_m, 0.02, 3.0, "m", "near point distance, at most preview_m");
-  b.num("operator.near_gain_rad_s", o.near_gain_rad_s, 0.0, 5.0, "rad/s", "gain on the near point's bearing");
-  b.num("operator.near_integral_gain_1_s2", o.near_integral_gain_1_s2, 0.0, 5.0, "1/s^2",
-        "integral gain on the near point's bearing");
-  b.num("operator.curvature_ff", o.curvature_ff, 0.0, 1.5, "1",
-        "share of the curvature feed-forward (drawn)");
-  b.num("operator.neuromuscular_tc_s", o.neuromuscular_tc_s, 0.01, 0.5, "s", "neuromuscular lag (drawn)");
-  ArmParams& a = o.arm;
-  b.num("operator.arm.stiffness_n_rad", a.stiffness_n_rad, 1.0, 200.0, "N/rad",
-        "arm stiffness while steering (drawn)");
-  b.num("operator.arm.compliant_stiffness_n_rad", a.compliant_stiffness_n_rad, 0.0, 200.0, "N/rad",
-        "arm stiffness while letting the guidance work, at most stiffness_n_rad (drawn)");
-  b.num("operator.arm.damping_n_s_rad", a.damping_n_s_rad, 0.0, 5.0, "N s/rad", "arm damping (drawn)");
-  b.num("operator.arm.inertia_kg_m2", a.inertia_kg_m2, 0.0, 0.05, "kg m^2",
-        "hand inertia on the grip (drawn)");
-  b.num("operator.arm.force_max_n", a.force_max_n, 1.0, 50.0, "N", "largest hand force (drawn)");
-  b.num("operator.arm.stiffness_tc_s", a.stiffness_tc_s, 0.01, 1.0, "s",
-        "time constant of stiffness changes");
-  b.num("operator.arm.correction_ti_s", a.correction_ti_s, 0.05, 5.0, "s",
-        "proprioceptive correction integral time");
-  b.num("operator.arm.correction_max_rad", a.correction_max_rad, 0.0, 1.0, "rad", "limit of that correction");
-  b.num("operator.disagree_rad", o.disagree_rad, 0.001, 1.0, "rad",
-        "CC: disagreement with phi_d that makes it intervene");
-  b.num("operator.disagree_dwell_s", o.disagree_dwell_s, 0.0, 10.0, "s", "CC: ... lasting this long");
-  b.num("operator.agree_rad", o.agree_rad, 0.0, 1.0, "rad",
-        "CC: disagreement below which it lets go, at most disagree_rad");
-  b.num("operator.agree_dwell_s", o.agree_dwell_s, 0.0, 10.0, "s", "CC: ... lasting this long");
-  b.num("operator.concern_e2_m", o.concern_e2_m, 0.001, 1.0, "m",
-        "CC: it takes over only while |e2| looks worse than this ...");
-  b.num("operator.concern_e3_rad", o.concern_e3_rad, 0.001, 3.14159, "rad",
-        "CC: ... or |e3| worse than this");
-  b.num("operator.assist_off_after_s", o.assist_off_after_s, 0.001, 1e6, "s",
-        "CC: intervening this long makes it hold the assist-off button");
-  b.num("operator.assist_off_hold_s", o.assist_off_hold_s, 0.0, 60.0, "s",
-        "CC: how long it holds the button");
-  b.num("operator.cruise_speed_m_s", o.cruise_speed_m_s, 0.0, 1.0, "m/s", "preferred speed (drawn)");
-  b.num("operator.curve_slowdown_m", o.curve_slowdown_m, 0.0, 5.0, "m", "speed / (1 + this |rho| + ...)");
-  b.num("operator.error_slowdown_1_m", o.error_slowdown_1_m, 0.0, 20.0, "1/m", "... + this |e2| + ...");
-  b.num("operator.heading_slowdown_1_rad", o.heading_slowdown_1_rad, 0.0, 20.0, "1/rad", "... + this |e3|");
-  b.num("operator.gap_speed_factor", o.gap_speed_factor, 0.0, 1.0, "1", "speed factor in gaps");
-  b.num("operator.glance_speed_factor", o.glance_speed_factor, 0.0, 1.0, "1", "speed factor during glances");
-  b.num("operator.min_speed_frac", o.min_speed_frac, 0.0, 1.0, "1",
-        "floor of the slow-downs, share of cruise");
-  b.num("operator.speed_tc_s", o.speed_tc_s, 0.01, 5.0, "s", "lag of the speed hand");
-  b.num("operator.stop_before_end_m", o.stop_before_end_m, 0.0, 1.0, "m",
-        "stops this far before the path's end");
-  b.flag("operator.glances_enabled", o.glances_enabled, "glance at targets (the second task)");
-  b.num("operator.glance_base_s", o.glance_base_s, 0.0, 5.0, "s", "glance duration base (drawn)");
-  b.num("operator.glance_per_slit_s", o.glance_per_slit_s, 0.0, 5.0, "s", "glance duration per slit");
-  b.num("operator.glance_attention", o.glance_attention, 0.0, 1.0, "1",
-        "steering attention during a glance (drawn)");
-  b.num("operator.glance_extra_delay_s", o.glance_extra_delay_s, 0.0, 2.0, "s",
-        "extra delay during a glance (drawn)");
-  b.num("operator.delay_rate_max", o.delay_rate_max, 0.001, 0.999, "s/s", "rate limit of delay changes");
-  b.num("operator.attention_tc_s", o.attention_tc_s, 0.01, 1.0, "s", "time constant of attention changes");
-  b.num("operator.p_correct", o.p_correct, 0.0, 1.0, "1", "probability a full glance judges right (drawn)");
-
-  SdlParams& d = c.sdl;
-  b.integer("sdl.device_index", d.device_index, -1, 63, "1",
-            "SDL joystick index; -1: the first whose name matches");
-  b.text("sdl.name_contains", d.name_contains,
-         "accept only a joystick whose name contains this (empty: any)");
-  b.integer("sdl.lateral_axis", d.lateral_axis, 0, 15, "1",
-            "axis giving phi_y (full deflection = yaw.phi_max_rad)");
-  b.flag("sdl.lateral_invert", d.lateral_invert, "negate the lateral axis (SDL: > 0 right; phi_y: > 0 left)");
-  b.integer("sdl.longitudinal_axis", d.longitudinal_axis, 0, 15, "1", "axis giving stick_x");
-  b.flag("sdl.longitudinal_invert", d.longitudinal_invert,
-         "negate the longitudinal axis (SDL: > 0 back; stick_x: > 0 forward)");
-  b.num("sdl.axis_deadband", d.axis_deadband, 0.0, 0.49, "1",
-        "dead band of both axes, share of full deflection");
-  b.integer("sdl.button_assist_off", d.button_assist_off, -1, 31, "1",
-            "button held for assistance off; -1: none");
-  b.integer("sdl.button_mode_toggle", d.button_mode_toggle, -1, 31, "1",
-            "button toggling the mode request MC <-> CC; -1: none");
-  b.integer("sdl.button_arm", d.button_arm, -1, 31, "1", "button arming / disarming the input; -1: none");
-  b.flag("sdl.require_arm", d.require_arm,
-         "zero input until armed with the stick centred (after start and re-plug)");
-  b.num("sdl.arm_centre_max", d.arm_centre_max, 0.001, 1.0, "1",
-        "both axes within this share of deflection to arm");
-  b.num("sdl.force_max_n", d.force_max_n, 0.01, 50.0, "N",
-        "the device's force at the grip at full effect level");
-  b.flag("sdl.force_invert", d.force_invert, "negate the rendered force");
-  b.flag("sdl.io_thread", d.io_thread, "SDL calls on their own thread (else on the 1 kHz loop thread)");
-  b.num("sdl.io_rate_hz", d.io_rate_hz, 100.0, 2000.0, "Hz", "polling rate of the SDL thread");
-  b.num("sdl.reading_timeout_s", d.reading_timeout_s, 0.005, 1.0, "s",
-        "an SDL-thread reading older than this is a device error (force released)");
-  b.num("sdl.rate_filter_tc_s", d.rate_filter_tc_s, 0.0, 0.1, "s",
-        "low-pass time constant of the stick rate estimate");
-
-  DisplayParams& w = c.disp;
-  b.num("display.rate_hz", w.rate_hz, 1.0, 30.0, "Hz", "window redraw rate");
-  b.num("display.scale", w.scale, 0.25, 4.0, "1", "scale of the camera image on screen");
-  b.flag(
-      "display.top_down_view", w.top_down_view,
-      "flip the image and its overlay left-right to read like the top-down map (else the raw upward view)");
-  b.num("display.camera_distance_m", w.camera_distance_m, 0.05, 10.0, "m",
-        "camera to surface distance until vehicle/state reports one");
-  b.num("display.stale_s", w.stale_s, 0.05, 10.0, "s", "inputs older than this are shown as stale");
-  b.num("display.path_half_length_m", w.path_half_length_m, 0.05, 5.0, "m",
-        "half length of the drawn path line");
-  b.text("display.window_name", w.window_name, "window title");
-
-  dds::describe(b, c.qos);
-  dds::topics::describe(b, c.topics);
-}
-
-namespace {
-
-// A core constructor's "<component>: <field> must ..." as "<key>: must ...".
-[[noreturn]] void rethrow_as_config(const std::invalid_argument& e) {
-  static const std::array<std::pair<std::string_view, std::string_view>, 7> kPrefix{
-      {{"arm", "operator.arm."},
-       {"haptic", "haptic."},
-       {"sim operator", "operator."},
-       {"speed map", "speed."},
-       {"stick", "stick."},
-       {"yaw map", "yaw."},
-       {"sdl", "sdl."}}};
-  const std::string msg = e.what();
-  const std::size_t colon = msg.find(": ");
-  if (colon != std::string::npos) {
-    const std::string_view where(msg.data(), colon);
-    for (const auto& [component, prefix] : kPrefix) {
-      if (where != component) continue;
-      const std::string rule = msg.substr(colon + 2);
-      const std::size_t sp = rule.find(' ');
-      const std::string field = rule.substr(0, sp);
-      if (field.find('_') != std::string::npos)
-        throw config::ConfigError(std::string(prefix) + field + ": " + rule);
-    }
-  }
-  throw config::ConfigError(msg);
-}
-
-ConsoleParams console_params(const Config& c) {
-  ConsoleParams p = c.console;
-  p.stick.phi_max_rad = p.yaw.phi_max_rad;  // one key for the travel
-  return p;
-}
-
-ModeRequest mode_of(const std::string& s) {
-  return s == "cc" ? ModeRequest::kCc : (s == "mc" ? ModeRequest::kMc : ModeRequest::kNone);
-}
-
-}  // namespace
-
-void validate(const Config& c) {
-  try {
-    const ConsoleParams cp = console_params(c);
-    SimConsole check(cp);
-    OperatorWorld w;
-    w.path = geometry::Path({}, {{1.0, 0.0}});
-    SimOperator op(c.op, w, check.yaw_map(), check.speed_map());
-    if (c.device == "sdl") {
-      const SdlDevice sdl(c.sdl, cp.haptic, cp.speed, cp.yaw);
-    }
-  } catch (const std::invalid_argument& e) {
-    rethrow_as_config(e);
-  }
-  if (c.loop.rate_hz < 2.0 * c.publish_rate_hz) {
-    throw config::ConfigError("loop.rate_hz: must be at least twice console.publish_rate_hz");
-  }
-}
-
-// ---------------------------------------------------------------- pure pieces
-
-std::optional<TrialSeeds> parse_trial_detail(std::string_view detail) {
-  std::optional<std::uint64_t> pop, trial;
-  std::size_t i = 0;
-  while (i < detail.size()) {
-    while (i < detail.size() && detail[i] == ' ') ++i;
-    std::size_t j = i;
-    while (j < detail.size() && detail[j] != ' ') ++j;
-    const std::string_view word = detail.substr(i, j - i);
-    const std::size_t eq = word.find('=');
-    if (eq != std::string_view::npos) {
-      const std::string_view key = word.substr(0, eq);
-      const std::string_view val = word.substr(eq + 1);
-      std::uint64_t v = 0;
-      const auto [end, ec] = std::from_chars(val.data(), val.data() + val.size(), v);
-      const bool ok = ec == std::errc() && end == val.data() + val.size() && !val.empty();
-      if (key == "population_seed") pop = ok ? std::optional<std::uint64_t>(v) : std::nullopt;
-      if (key == "trial_seed") trial = ok ? std::optional<std::uint64_t>(v) : std::nullopt;
-    }
-    i = j;
-  }
-  if (!pop || !trial) return std::nullopt;
-  return TrialSeeds{*pop, *trial};
-}
-
-std::uint64_t operator_noise_seed(std::uint64_t trial_seed) {
-  // SplitMix64 finaliser of T + golden * (11 + 1): exactly trial's mix_seed(T, 11). Rng's
-  // first draw from state T + golden * 11 is that value (its step adds golden first).
-  constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
-  constexpr std::uint64_t kOperatorStream = 11;  // trial/core/lockstep.cpp's stream for the operator
-  return Rng(trial_seed + kGolden * kOperatorStream).next_u64();
-}
-
-OperatorParams trial_participant(const OperatorParams& base, std::uint64_t population_seed, int participant,
-                                 std::uint64_t trial_seed) {
-  OperatorParams p =
-      draw_participant({}, population_seed, static_cast<std::size_t>(std::max(1, participant) - 1), base);
-  p.noise_seed = operator_noise_seed(trial_seed);
-  return p;
-}
+// ---------------------------------------------------------------- messages
 
 std::optional<OperatorWorld> operator_world(const cohelm_mission_PathMap& m, std::string* why) {
-  auto fail = [&](const std::string& s) -> std::optional<OperatorWorld> {
-    if (why != nullptr) *why = s;
+  if (!dds::all_finite(m)) {
+    if (why != nullptr) *why = "a field is not finite";
     return std::nullopt;
-  };
-  if (m.segments._length == 0 || m.segments._buffer == nullptr) return fail("the path has no segments");
-  if (!dds::all_finite(m)) return fail("a field is not finite");
-  std::vector<geometry::SegmentSpec> specs;
-  for (std::uint32_t i = 0; i < m.segments._length; ++i)
-    specs.push_back({m.segments._buffer[i].length_m, m.segments._buffer[i].curvature_1_m});
-  OperatorWorld w;
-  try {
-    w.path = geometry::Path({m.start_x_m, m.start_y_m, m.start_theta_rad}, specs);
-  } catch (const std::invalid_argument& e) {
-    return fail(e.what());
   }
-  for (std::uint32_t i = 0; i < m.gaps._length; ++i) {
-    const cohelm_mission_Gap& g = m.gaps._buffer[i];
-    if (!(g.s_start_m < g.s_end_m))
-      return fail("gap " + std::to_string(i) + " does not have s_start_m < s_end_m");
-    w.gaps.push_back({g.s_start_m, g.s_end_m});
-  }
+  std::vector<geometry::SegmentSpec> segments;
+  if (m.segments._buffer != nullptr)
+    for (std::uint32_t i = 0; i < m.segments._length; ++i)
+      segments.push_back({m.segments._buffer[i].length_m, m.segments._buffer[i].curvature_1_m});
+  std::vector<Gap> gaps;
+  for (std::uint32_t i = 0; i < m.gaps._length; ++i)
+    gaps.push_back({m.gaps._buffer[i].s_start_m, m.gaps._buffer[i].s_end_m});
+  std::vector<Target> targets;
   for (std::uint32_t i = 0; i < m.targets._length; ++i) {
     const cohelm_mission_Target& t = m.targets._buffer[i];
-    if (!(t.radius_m > 0.0) || t.slits < 0)
-      return fail("target " + std::to_string(i) + " has a bad radius or slit count");
-    w.targets.push_back({{t.x_m, t.y_m}, t.radius_m, t.slits});
+    targets.push_back({{t.x_m, t.y_m}, t.radius_m, t.slits});
   }
-  return w;
+  return operator_world({m.start_x_m, m.start_y_m, m.start_theta_rad}, segments, gaps, targets, why);
 }
 
 // ---------------------------------------------------------------- the loop
 
-namespace {
-
-constexpr double kBinS = 1e-6;
-constexpr std::size_t kBins = 20000;  // 20 ms of 1 us bins, then one overflow bin
-
-std::int64_t mono_ns() { return runtime::mono_ns(); }
-
-void sleep_until_ns(std::int64_t t_ns) {
-  const timespec ts{static_cast<time_t>(t_ns / 1000000000LL), static_cast<long>(t_ns % 1000000000LL)};
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
-
-}  // namespace
-
-void LoopTiming::Hist::add(double s) {
-  if (!(s >= 0.0)) s = 0.0;
-  const auto i = std::min(kBins, static_cast<std::size_t>(s / kBinS));
-  ++bins[i];
-  ++n;
-  max_s = std::max(max_s, s);
-  min_s = std::min(min_s, s);
-}
-
-double LoopTiming::Hist::quantile_ms(double q) const {
-  if (n == 0) return 0.0;
-  const auto rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(n)));
-  std::uint64_t seen = 0;
-  for (std::size_t i = 0; i < bins.size(); ++i) {
-    seen += bins[i];
-    if (seen >= std::max<std::uint64_t>(rank, 1)) {
-      return i == kBins ? max_s * 1e3 : (static_cast<double>(i) + 0.5) * kBinS * 1e3;
-    }
-  }
-  return max_s * 1e3;
-}
-
-LoopTiming::LoopTiming(double nominal_period_s) : nominal_s_(nominal_period_s) {
-  for (Hist* h : {&period_, &late_, &work_}) h->bins.assign(kBins + 1, 0);
-}
-
-void LoopTiming::add(double period_s, double late_s, double work_s) {
-  if (period_s >= 0.0) {
-    period_.add(period_s);
-    if (period_s > 1.5 * nominal_s_) ++long_;
-  }
-  late_.add(late_s);
-  work_.add(work_s);
-  if (work_s > nominal_s_) ++overruns_;
-}
-
-LoopTiming::Summary LoopTiming::summary() const {
-  Summary s;
-  s.cycles = work_.n;
-  s.nominal_ms = nominal_s_ * 1e3;
-  s.period_p50_ms = period_.quantile_ms(0.5);
-  s.period_p99_ms = period_.quantile_ms(0.99);
-  s.period_max_ms = period_.max_s * 1e3;
-  s.period_min_ms = period_.n > 0 ? period_.min_s * 1e3 : 0.0;
-  s.late_p50_ms = late_.quantile_ms(0.5);
-  s.late_p99_ms = late_.quantile_ms(0.99);
-  s.late_max_ms = late_.max_s * 1e3;
-  s.work_p50_ms = work_.quantile_ms(0.5);
-  s.work_p99_ms = work_.quantile_ms(0.99);
-  s.work_max_ms = work_.max_s * 1e3;
-  s.overruns = overruns_;
-  s.long_periods = long_;
-  return s;
-}
-
 ConsoleLoop::ConsoleLoop(Device& dev, const LoopParams& p)
-    : dev_(dev), p_(p), timing_(1.0 / p.rate_hz), mode_(p.default_mode) {}
+    : dev_(dev), p_(p), timing_(1.0 / p.rate_hz), clock_(p.rate_hz, &timing_), mode_(p.default_mode) {}
 
 LoopOutbox ConsoleLoop::cycle(double t_s, double dt_s, const LoopInbox& in) {
   if (in.trial_seq != trial_seen_) {
@@ -478,43 +88,21 @@ LoopOutbox ConsoleLoop::cycle(double t_s, double dt_s, const LoopInbox& in) {
   o.cycle = ++cycles_;
   o.t_s = t_s;
   o.mode_request = mode_;
-  o.window_period_max_ms = last_period_max_ms_;
-  o.window_work_max_ms = last_work_max_ms_;
-  o.overruns = overruns_;
+  o.window_period_max_ms = clock_.window_period_max_ms();
+  o.window_work_max_ms = clock_.window_work_max_ms();
+  o.overruns = clock_.stats().overruns;
   return o;
 }
 
 void ConsoleLoop::run(const std::atomic<bool>& stop, Latest<LoopInbox>& in, Latest<LoopOutbox>& out) {
   dev_.start();
   started_.store(true, std::memory_order_release);
-  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / p_.rate_hz));
-  const double nominal_s = 1e-9 * static_cast<double>(period_ns);
-  const auto window = static_cast<std::uint64_t>(std::llround(p_.rate_hz));
-  std::int64_t next = mono_ns() + period_ns;
-  std::int64_t prev_wake = -1;
+  clock_.restart();
   while (!stop.load(std::memory_order_relaxed)) {
-    sleep_until_ns(next);
-    const std::int64_t wake = mono_ns();
-    const double late_s = 1e-9 * static_cast<double>(wake - next);
-    const double period_s = prev_wake < 0 ? -1.0 : 1e-9 * static_cast<double>(wake - prev_wake);
-    prev_wake = wake;
+    const std::int64_t wake = clock_.wait();
     in.read();
-    out.write(cycle(1e-9 * static_cast<double>(wake), period_s < 0.0 ? nominal_s : period_s, in.current()));
-    const std::int64_t end = mono_ns();
-    const double work_s = 1e-9 * static_cast<double>(end - wake);
-    timing_.add(period_s, late_s, work_s);
-    if (work_s > nominal_s) ++overruns_;
-    win_period_max_ms_ = std::max(win_period_max_ms_, period_s * 1e3);
-    win_work_max_ms_ = std::max(win_work_max_ms_, work_s * 1e3);
-    if (++win_cycles_ >= window) {
-      last_period_max_ms_ = win_period_max_ms_;
-      last_work_max_ms_ = win_work_max_ms_;
-      win_period_max_ms_ = win_work_max_ms_ = 0.0;
-      win_cycles_ = 0;
-    }
-    next += period_ns;
-    // After an overrun the next period starts now instead of running cycles back to back.
-    if (end > next) next = end;
+    out.write(cycle(1e-9 * static_cast<double>(wake), clock_.last_period_s(), in.current()));
+    clock_.done();
   }
   dev_.stop();
 }
@@ -523,6 +111,7 @@ void ConsoleLoop::run(const std::atomic<bool>& stop, Latest<LoopInbox>& in, Late
 
 namespace {
 
+using runtime::mono_ns;
 using GuidanceMsg = cohelm_control_HapticGuidance;
 using StatusMsg = cohelm_control_ControlStatus;
 using InputMsg = cohelm_input_OperatorInput;
@@ -549,20 +138,10 @@ std::string_view mode_request_name(ModeRequest m) {
   return enum_name(static_cast<cohelm_input_ModeRequest>(m), 13);  // drop "MODE_REQUEST_"
 }
 
-template <std::size_t N>
-void set_text(char (&dst)[N], std::string_view s) {
-  std::snprintf(dst, N, "%.*s", static_cast<int>(s.size()), s.data());
-}
+using dds::set_text;
+using dds::text_of;
 
-template <std::size_t N>
-std::string text_of(const char (&src)[N]) {
-  return std::string(src, strnlen(src, N));
-}
-
-dds::Profile profile_of(std::string_view default_topic) {
-  const dds::topics::Info* i = dds::topics::find(default_topic);
-  return i != nullptr ? i->profile : dds::Profile::Command;
-}
+using dds::topics::profile_of;
 
 enum class Fault : std::uint8_t {
   kGuidance,

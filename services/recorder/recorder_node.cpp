@@ -612,18 +612,20 @@ int run_replay(runtime::Context& ctx, const Config& cfg, const Options& o) {
   std::stable_sort(events.begin(), events.end(),
                    [](const Event& a, const Event& b) { return a.recv_ns < b.recv_ns; });
   ctx.ready();
+  // Every wait below is on the stop condition, so SIGTERM ends it at once (no polling).
+  dds::WaitSet ws(ctx.participant());
+  ws.attach(ctx.stop_condition(), 0);
   // Let readers discover the writers before the first sample.
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ws.wait(std::chrono::milliseconds(500));
   const int64_t t0_rec = events.empty() ? 0 : events.front().recv_ns;
   const int64_t t0 = runtime::mono_ns();
   uint64_t failed = 0;
   for (const Event& e : events) {
     if (ctx.stopping()) break;
     const auto due = t0 + static_cast<int64_t>(static_cast<double>(e.recv_ns - t0_rec) / o.rate_factor);
-    while (!ctx.stopping() && runtime::mono_ns() < due) {
-      const int64_t left = due - runtime::mono_ns();
-      std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<int64_t>(left, 50'000'000)));
-    }
+    for (int64_t left = due - runtime::mono_ns(); !ctx.stopping() && left > 0;
+         left = due - runtime::mono_ns())
+      ws.wait(std::chrono::nanoseconds(left));
     if (!streams[e.stream]->publish(e.index, dds::now_ns())) ++failed;
   }
   ctx.log().info("replayed {} samples ({} failed)", events.size(), failed);

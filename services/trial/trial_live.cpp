@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "common/dds/json.hpp"
+#include "common/dds/text.hpp"
 
 #include "common/dds/typed.hpp"
 #include "services/trial/trial_io.hpp"
@@ -15,16 +16,7 @@
 namespace cohelm::trial {
 namespace fs = std::filesystem;
 
-namespace {
-
-void set_text(char* dst, std::size_t cap, const std::string& s) { std::snprintf(dst, cap, "%s", s.c_str()); }
-
-template <std::size_t N>
-void set_text(char (&dst)[N], const std::string& s) {
-  set_text(dst, N, s);
-}
-
-}  // namespace
+using dds::set_text;
 
 int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
   using namespace std::chrono;
@@ -48,17 +40,21 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
   dds::Owned<cohelm_mission_PathMap> map;
   bool have_map = false, have_truth = false;
   const auto t_wait = steady_clock::now();
-  while (!ctx.stopping() && !(have_map && have_truth)) {
-    if (duration<double>(steady_clock::now() - t_wait).count() > cfg.live_start_timeout_s) {
+  // Woken by the latched map, the truth or the stop condition (no polling).
+  ws.attach(map_r.data_condition(), 2);
+  while (!ctx.stopping()) {
+    have_map = have_map || map_r.take_latest(map);
+    dds::Owned<cohelm_sim_SimTruth> t;
+    have_truth = have_truth || truth_r.take_latest(t);
+    if (have_map && have_truth) break;
+    const double left_s = cfg.live_start_timeout_s - duration<double>(steady_clock::now() - t_wait).count();
+    if (left_s <= 0.0) {
       ctx.log().error("no {} within {} s: are vehicle_io (sim) and the other services running on domain {}?",
                       have_map ? cfg.topics.sim_truth : cfg.topics.mission_path, cfg.live_start_timeout_s,
                       ctx.domain());
       return 1;
     }
-    have_map = have_map || map_r.take_latest(map);
-    dds::Owned<cohelm_sim_SimTruth> t;
-    have_truth = have_truth || truth_r.take_latest(t);
-    std::this_thread::sleep_for(milliseconds(50));
+    ws.wait(duration_cast<nanoseconds>(duration<double>(left_s)));
   }
   if (ctx.stopping()) return 0;
   const std::string scenario_name = map->name;

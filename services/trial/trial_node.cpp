@@ -6,11 +6,11 @@
 #include <thread>
 
 #include "common/dds/typed.hpp"
-#include "services/control/control_node.hpp"
-#include "services/haptic_console/console_node.hpp"
+#include "services/control/control_config.hpp"
 #include "services/haptic_console/core/population.hpp"
+#include "services/haptic_console/haptic_console_config.hpp"
 #include "services/trial/trial_io.hpp"
-#include "services/vehicle_io/vehicle_io_node.hpp"
+#include "services/vehicle_io/vehicle_io_config.hpp"
 
 #ifndef COHELM_VERSION
 #define COHELM_VERSION "unknown"

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/dds/json.hpp"
+#include "common/dds/text.hpp"
 #include "common/dds/typed.hpp"
 #include "common/dds/waitset.hpp"
 #include "common/geometry/frames.hpp"
@@ -165,7 +166,7 @@ static_assert(static_cast<int>(cohelm_camera_ENCODING_GRAY8) == static_cast<int>
 constexpr std::size_t kMaxTagIds = 16;
 constexpr std::string_view kTagFamily = "tag36h11";  // the only family the core detects
 
-std::string text_of(const char* chars, std::size_t cap) { return {chars, strnlen(chars, cap)}; }
+using dds::text_of;
 
 // What the node logs once per burst; every occurrence is counted.
 enum class Fault : std::uint8_t {
@@ -355,7 +356,7 @@ class VisionNode {
     TagTable table;
     for (std::uint32_t i = 0; i < m.tags._length; ++i)
       table.tags.push_back({m.tags._buffer[i].id, m.tags._buffer[i].curvature_1_m});
-    const std::string name = text_of(m.name, sizeof m.name);
+    const std::string name = text_of(m.name);
     // The topic is latched: the same map comes again after a rediscovery; only a new one
     // (another stamp, name or table) means a new mission and resets the pipeline.
     if (mission_stamp_ns_ && *mission_stamp_ns_ == m.stamp_ns && mission_name_ == name &&
@@ -380,7 +381,7 @@ class VisionNode {
     } else {
       pipeline_.reset();
     }
-    const std::string family = text_of(m.tag_family, sizeof m.tag_family);
+    const std::string family = text_of(m.tag_family);
     ctx_.log().info("{} '{}': {} tags, tape width {} m; pipeline reset", mission_r_.topic_name(), name,
                     tags_.tags.size(), width_m);
     if (!family.empty() && family != kTagFamily)

@@ -65,8 +65,7 @@ InputCheck check_path(const PathSample& s, const ControlParams& p) {
 double blend_profile(double sigma) { return quintic_step(sigma); }
 
 ControlCore::ControlCore(const ControlParams& params) : params_(params), mode_(params.initial_mode) {
-  const std::string err = validate_params(params_);
-  if (!err.empty()) throw std::invalid_argument("control params: " + err);
+  check_params(params_);
 }
 
 bool ControlCore::fresh(std::int64_t stamp_ns, std::int64_t now_ns, double timeout_s) const {

@@ -30,7 +30,7 @@ double blend_profile(double sigma);
 
 class ControlCore {
  public:
-  /// Throws std::invalid_argument when validate_params(params) is not empty.
+  /// Throws config::KeyError (a std::invalid_argument) when check_params(params) does.
   explicit ControlCore(const ControlParams& params);
 
   /// One control cycle at time now_ns (the clock of the inputs' stamps). Time going

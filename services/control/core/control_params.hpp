@@ -1,10 +1,10 @@
 // Parameters of the control core. Plain value type, thread-compatible. Every field
-// states its default, its accepted range and its unit; validate_params() enforces the
-// ranges so that a config loader only has to bind keys to fields and call it.
+// states its default, its accepted range and its unit; the ranges are enforced where they
+// are declared, by the control service's describe() (services/control/control_config.cpp),
+// and check_params() enforces only the rules between fields.
 #pragma once
 
-#include <string>
-
+#include "common/config/key_error.hpp"
 #include "services/control/core/control_types.hpp"
 
 namespace cohelm::control {
@@ -102,8 +102,10 @@ struct ControlParams {
   Mode initial_mode{Mode::kMc};
 };
 
-/// Empty when every field is in range, else "<field>: <what is wrong>" for the first
-/// offending field.
-std::string validate_params(const ControlParams& p);
+/// Checks the rules between fields that no single key's range states (the dead band at
+/// most half the travel, the bridge at most a tenth of omega_max, the accepted stick angle
+/// at least the travel, the feedforward's fade within its share of D). Throws
+/// config::KeyError naming the config key of the first rule broken (also for NaN).
+void check_params(const ControlParams& p);
 
 }  // namespace cohelm::control

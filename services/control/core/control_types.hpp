@@ -1,5 +1,5 @@
 // Plain input and output types of the control core, mirroring idl/control.idl and the
-// fields of idl/operator.idl and idl/perception.idl that the core uses. No DDS here:
+// fields of idl/input.idl and idl/perception.idl that the core uses. No DDS here:
 // the node copies between these and the generated types. The enumerators are in the
 // IDL's order so that the node can static_cast (and should static_assert the count).
 // Value types, thread-compatible.

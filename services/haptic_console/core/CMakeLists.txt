@@ -1,5 +1,6 @@
 # The pure core of the haptic console: stick model, haptic controller, stick maps, the
-# simulated operator and its population. No DDS, no logging, no clock.
+# simulated operator and its population, a trial's participant and world. No DDS, no
+# logging, no clock.
 cohelm_library(haptic_console_core
   SOURCES
     yaw_map.cpp
@@ -10,4 +11,5 @@ cohelm_library(haptic_console_core
     arm.cpp
     sim_operator.cpp
     population.cpp
+    trial_setup.cpp
   PUBLIC_LIBS cohelm_geometry cohelm_stickmap)

@@ -8,16 +8,16 @@
 namespace cohelm::haptic_console {
 
 ArmImpedance::ArmImpedance(const ArmParams& p) : p_(p), k_(p.stiffness_n_rad) {
-  constexpr const char* kWhere = "arm";
-  require(in_range(p.stiffness_n_rad, 1.0, 200.0), kWhere, "stiffness_n_rad must be in [1, 200]");
-  require(in_range(p.compliant_stiffness_n_rad, 0.0, p.stiffness_n_rad), kWhere,
-          "compliant_stiffness_n_rad must be in [0, stiffness_n_rad]");
-  require(in_range(p.damping_n_s_rad, 0.0, 5.0), kWhere, "damping_n_s_rad must be in [0, 5]");
-  require(in_range(p.inertia_kg_m2, 0.0, 0.05), kWhere, "inertia_kg_m2 must be in [0, 0.05]");
-  require(in_range(p.force_max_n, 1.0, 50.0), kWhere, "force_max_n must be in [1, 50]");
-  require(in_range(p.stiffness_tc_s, 0.01, 1.0), kWhere, "stiffness_tc_s must be in [0.01, 1]");
-  require(in_range(p.correction_ti_s, 0.05, 5.0), kWhere, "correction_ti_s must be in [0.05, 5]");
-  require(in_range(p.correction_max_rad, 0.0, 1.0), kWhere, "correction_max_rad must be in [0, 1]");
+  constexpr const char* kWhere = "operator.arm";
+  require_key(in_range(p.stiffness_n_rad, 1.0, 200.0), kWhere, "stiffness_n_rad", "must be in [1, 200]");
+  require_key(in_range(p.compliant_stiffness_n_rad, 0.0, p.stiffness_n_rad), kWhere,
+              "compliant_stiffness_n_rad", "must be in [0, stiffness_n_rad]");
+  require_key(in_range(p.damping_n_s_rad, 0.0, 5.0), kWhere, "damping_n_s_rad", "must be in [0, 5]");
+  require_key(in_range(p.inertia_kg_m2, 0.0, 0.05), kWhere, "inertia_kg_m2", "must be in [0, 0.05]");
+  require_key(in_range(p.force_max_n, 1.0, 50.0), kWhere, "force_max_n", "must be in [1, 50]");
+  require_key(in_range(p.stiffness_tc_s, 0.01, 1.0), kWhere, "stiffness_tc_s", "must be in [0.01, 1]");
+  require_key(in_range(p.correction_ti_s, 0.05, 5.0), kWhere, "correction_ti_s", "must be in [0.05, 5]");
+  require_key(in_range(p.correction_max_rad, 0.0, 1.0), kWhere, "correction_max_rad", "must be in [0, 1]");
 }
 
 double ArmImpedance::step(double dt_s, double phi_ref_rad, double engagement, const StickState& stick) {

@@ -9,8 +9,8 @@ namespace cohelm::haptic_console {
 
 SimConsole::SimConsole(const ConsoleParams& p)
     : stick_(p.stick), haptic_(p.haptic), speed_(p.speed), yaw_(p.yaw) {
-  require(std::abs(p.stick.phi_max_rad - p.yaw.phi_max_rad) <= 1e-9, "console",
-          "stick.phi_max_rad and yaw.phi_max_rad must be equal");
+  require_key(std::abs(p.stick.phi_max_rad - p.yaw.phi_max_rad) <= 1e-9, "yaw", "phi_max_rad",
+              "must equal the simulated stick's travel (stick.phi_max_rad)");
 }
 
 ConsoleOutputs SimConsole::step(double dt_s, const ConsoleInputs& in) {

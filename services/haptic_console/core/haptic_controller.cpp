@@ -19,22 +19,27 @@ bool finite_sample(const GuidanceSample& g) {
 
 HapticController::HapticController(const HapticParams& p) : p_(p) {
   constexpr const char* kWhere = "haptic";
-  require(p.force_max_n > 0.0 && p.force_max_n <= 10.0, kWhere, "force_max_n must be in (0, 10]");
-  require(p.kp_max_n_rad > 0.0 && p.kp_max_n_rad <= 100.0, kWhere, "kp_max_n_rad must be in (0, 100]");
-  require(p.kd_max_n_s_rad > 0.0 && p.kd_max_n_s_rad <= 5.0, kWhere, "kd_max_n_s_rad must be in (0, 5]");
-  require(in_range(p.kp_n_rad, 0.0, p.kp_max_n_rad), kWhere, "kp_n_rad must be in [0, kp_max_n_rad]");
-  require(in_range(p.kd_n_s_rad, 0.0, p.kd_max_n_s_rad), kWhere, "kd_n_s_rad must be in [0, kd_max_n_s_rad]");
-  require(in_range(p.kd_min_n_s_rad, 0.0, p.kd_max_n_s_rad), kWhere,
-          "kd_min_n_s_rad must be in [0, kd_max_n_s_rad]");
-  require(in_range(p.centring_kp_n_rad, 0.0, 40.0), kWhere, "centring_kp_n_rad must be in [0, 40]");
-  require(in_range(p.centring_kd_n_s_rad, 0.0, 1.5), kWhere, "centring_kd_n_s_rad must be in [0, 1.5]");
-  require(in_range(p.centring_force_max_n, 0.0, p.force_max_n), kWhere,
-          "centring_force_max_n must be in [0, force_max_n]");
-  require(in_range(p.device_spring_comp_n_rad, 0.0, 20.0), kWhere,
-          "device_spring_comp_n_rad must be in [0, 20]");
-  require(in_range(p.guidance_timeout_s, 0.02, 1.0), kWhere, "guidance_timeout_s must be in [0.02, 1]");
-  require(in_range(p.fade_time_s, 0.01, 2.0), kWhere, "fade_time_s must be in [0.01, 2]");
-  require(in_range(p.guidance_filter_tc_s, 0.0, 0.2), kWhere, "guidance_filter_tc_s must be in [0, 0.2]");
+  require_key(p.force_max_n > 0.0 && p.force_max_n <= 10.0, kWhere, "force_max_n", "must be in (0, 10]");
+  require_key(p.kp_max_n_rad > 0.0 && p.kp_max_n_rad <= 100.0, kWhere, "kp_max_n_rad", "must be in (0, 100]");
+  require_key(p.kd_max_n_s_rad > 0.0 && p.kd_max_n_s_rad <= 5.0, kWhere, "kd_max_n_s_rad",
+              "must be in (0, 5]");
+  require_key(in_range(p.kp_n_rad, 0.0, p.kp_max_n_rad), kWhere, "kp_n_rad", "must be in [0, kp_max_n_rad]");
+  require_key(in_range(p.kd_n_s_rad, 0.0, p.kd_max_n_s_rad), kWhere, "kd_n_s_rad",
+              "must be in [0, kd_max_n_s_rad]");
+  require_key(in_range(p.kd_min_n_s_rad, 0.0, p.kd_max_n_s_rad), kWhere, "kd_min_n_s_rad",
+              "must be in [0, kd_max_n_s_rad]");
+  require_key(in_range(p.centring_kp_n_rad, 0.0, 40.0), kWhere, "centring_kp_n_rad", "must be in [0, 40]");
+  require_key(in_range(p.centring_kd_n_s_rad, 0.0, 1.5), kWhere, "centring_kd_n_s_rad",
+              "must be in [0, 1.5]");
+  require_key(in_range(p.centring_force_max_n, 0.0, p.force_max_n), kWhere, "centring_force_max_n",
+              "must be in [0, force_max_n]");
+  require_key(in_range(p.device_spring_comp_n_rad, 0.0, 20.0), kWhere, "device_spring_comp_n_rad",
+              "must be in [0, 20]");
+  require_key(in_range(p.guidance_timeout_s, 0.02, 1.0), kWhere, "guidance_timeout_s",
+              "must be in [0.02, 1]");
+  require_key(in_range(p.fade_time_s, 0.01, 2.0), kWhere, "fade_time_s", "must be in [0.01, 2]");
+  require_key(in_range(p.guidance_filter_tc_s, 0.0, 0.2), kWhere, "guidance_filter_tc_s",
+              "must be in [0, 0.2]");
 }
 
 HapticOutput HapticController::step(double t_s, double dt_s, const std::optional<GuidanceSample>& guidance,

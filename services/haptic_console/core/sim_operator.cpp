@@ -19,50 +19,60 @@ constexpr double kTapeSampleM = 0.02;
 // time constant, so it does not carry a stale correction into the next gap.
 constexpr double kIntegralReleaseS = 2.0;
 
-constexpr const char* kWhere = "sim operator";
+constexpr const char* kWhere = "operator";
 
 void validate(const OperatorParams& p) {
-  require(in_range(p.reaction_delay_s, 0.0, 1.5), kWhere, "reaction_delay_s must be in [0, 1.5]");
-  require(in_range(p.perception_rate_hz, 5.0, 1000.0), kWhere, "perception_rate_hz must be in [5, 1000]");
-  require(p.view_ahead_m > 0.0 && p.view_ahead_m <= 3.0, kWhere, "view_ahead_m must be in (0, 3]");
-  require(p.view_behind_m > 0.0 && p.view_behind_m <= 3.0, kWhere, "view_behind_m must be in (0, 3]");
-  require(p.view_half_width_m > 0.0 && p.view_half_width_m <= 3.0, kWhere,
-          "view_half_width_m must be in (0, 3]");
-  require(in_range(p.perception_noise_rad, 0.0, 0.3), kWhere, "perception_noise_rad must be in [0, 0.3]");
-  require(p.perception_noise_tc_s > 0.0 && p.perception_noise_tc_s <= 10.0, kWhere,
-          "perception_noise_tc_s must be in (0, 10]");
-  require(in_range(p.preview_m, 0.1, p.view_ahead_m), kWhere, "preview_m must be in [0.1, view_ahead_m]");
-  require(in_range(p.min_aim_m, 0.02, p.preview_m), kWhere, "min_aim_m must be in [0.02, preview_m]");
-  require(in_range(p.crossover_rad_s, 0.1, 5.0), kWhere, "crossover_rad_s must be in [0.1, 5]");
-  require(in_range(p.near_m, 0.02, p.preview_m), kWhere, "near_m must be in [0.02, preview_m]");
-  require(in_range(p.near_gain_rad_s, 0.0, 5.0), kWhere, "near_gain_rad_s must be in [0, 5]");
-  require(in_range(p.near_integral_gain_1_s2, 0.0, 5.0), kWhere, "near_integral_gain_1_s2 must be in [0, 5]");
-  require(in_range(p.curvature_ff, 0.0, 1.5), kWhere, "curvature_ff must be in [0, 1.5]");
-  require(in_range(p.neuromuscular_tc_s, 0.01, 0.5), kWhere, "neuromuscular_tc_s must be in [0.01, 0.5]");
-  require(p.disagree_rad > 0.0 && p.disagree_rad <= 1.0, kWhere, "disagree_rad must be in (0, 1]");
-  require(in_range(p.disagree_dwell_s, 0.0, 10.0), kWhere, "disagree_dwell_s must be in [0, 10]");
-  require(in_range(p.agree_rad, 0.0, p.disagree_rad), kWhere, "agree_rad must be in [0, disagree_rad]");
-  require(in_range(p.agree_dwell_s, 0.0, 10.0), kWhere, "agree_dwell_s must be in [0, 10]");
-  require(p.assist_off_after_s > 0.0, kWhere, "assist_off_after_s must be > 0");
-  require(in_range(p.assist_off_hold_s, 0.0, 60.0), kWhere, "assist_off_hold_s must be in [0, 60]");
-  require(p.concern_e2_m > 0.0 && p.concern_e2_m <= 1.0, kWhere, "concern_e2_m must be in (0, 1]");
-  require(p.concern_e3_rad > 0.0 && p.concern_e3_rad <= 3.15, kWhere, "concern_e3_rad must be in (0, pi]");
-  require(in_range(p.cruise_speed_m_s, 0.0, 1.0), kWhere, "cruise_speed_m_s must be in [0, 1]");
-  require(in_range(p.curve_slowdown_m, 0.0, 5.0), kWhere, "curve_slowdown_m must be in [0, 5]");
-  require(in_range(p.error_slowdown_1_m, 0.0, 20.0), kWhere, "error_slowdown_1_m must be in [0, 20]");
-  require(in_range(p.heading_slowdown_1_rad, 0.0, 20.0), kWhere, "heading_slowdown_1_rad must be in [0, 20]");
-  require(in_range(p.gap_speed_factor, 0.0, 1.0), kWhere, "gap_speed_factor must be in [0, 1]");
-  require(in_range(p.glance_speed_factor, 0.0, 1.0), kWhere, "glance_speed_factor must be in [0, 1]");
-  require(in_range(p.min_speed_frac, 0.0, 1.0), kWhere, "min_speed_frac must be in [0, 1]");
-  require(in_range(p.speed_tc_s, 0.01, 5.0), kWhere, "speed_tc_s must be in [0.01, 5]");
-  require(in_range(p.stop_before_end_m, 0.0, 1.0), kWhere, "stop_before_end_m must be in [0, 1]");
-  require(in_range(p.glance_base_s, 0.0, 5.0), kWhere, "glance_base_s must be in [0, 5]");
-  require(in_range(p.glance_per_slit_s, 0.0, 5.0), kWhere, "glance_per_slit_s must be in [0, 5]");
-  require(in_range(p.glance_attention, 0.0, 1.0), kWhere, "glance_attention must be in [0, 1]");
-  require(in_range(p.glance_extra_delay_s, 0.0, 2.0), kWhere, "glance_extra_delay_s must be in [0, 2]");
-  require(p.delay_rate_max > 0.0 && p.delay_rate_max < 1.0, kWhere, "delay_rate_max must be in (0, 1)");
-  require(in_range(p.attention_tc_s, 0.01, 1.0), kWhere, "attention_tc_s must be in [0.01, 1]");
-  require(in_range(p.p_correct, 0.0, 1.0), kWhere, "p_correct must be in [0, 1]");
+  require_key(in_range(p.reaction_delay_s, 0.0, 1.5), kWhere, "reaction_delay_s", "must be in [0, 1.5]");
+  require_key(in_range(p.perception_rate_hz, 5.0, 1000.0), kWhere, "perception_rate_hz",
+              "must be in [5, 1000]");
+  require_key(p.view_ahead_m > 0.0 && p.view_ahead_m <= 3.0, kWhere, "view_ahead_m", "must be in (0, 3]");
+  require_key(p.view_behind_m > 0.0 && p.view_behind_m <= 3.0, kWhere, "view_behind_m", "must be in (0, 3]");
+  require_key(p.view_half_width_m > 0.0 && p.view_half_width_m <= 3.0, kWhere, "view_half_width_m",
+              "must be in (0, 3]");
+  require_key(in_range(p.perception_noise_rad, 0.0, 0.3), kWhere, "perception_noise_rad",
+              "must be in [0, 0.3]");
+  require_key(p.perception_noise_tc_s > 0.0 && p.perception_noise_tc_s <= 10.0, kWhere,
+              "perception_noise_tc_s", "must be in (0, 10]");
+  require_key(in_range(p.preview_m, 0.1, p.view_ahead_m), kWhere, "preview_m",
+              "must be in [0.1, view_ahead_m]");
+  require_key(in_range(p.min_aim_m, 0.02, p.preview_m), kWhere, "min_aim_m", "must be in [0.02, preview_m]");
+  require_key(in_range(p.crossover_rad_s, 0.1, 5.0), kWhere, "crossover_rad_s", "must be in [0.1, 5]");
+  require_key(in_range(p.near_m, 0.02, p.preview_m), kWhere, "near_m", "must be in [0.02, preview_m]");
+  require_key(in_range(p.near_gain_rad_s, 0.0, 5.0), kWhere, "near_gain_rad_s", "must be in [0, 5]");
+  require_key(in_range(p.near_integral_gain_1_s2, 0.0, 5.0), kWhere, "near_integral_gain_1_s2",
+              "must be in [0, 5]");
+  require_key(in_range(p.curvature_ff, 0.0, 1.5), kWhere, "curvature_ff", "must be in [0, 1.5]");
+  require_key(in_range(p.neuromuscular_tc_s, 0.01, 0.5), kWhere, "neuromuscular_tc_s",
+              "must be in [0.01, 0.5]");
+  require_key(p.disagree_rad > 0.0 && p.disagree_rad <= 1.0, kWhere, "disagree_rad", "must be in (0, 1]");
+  require_key(in_range(p.disagree_dwell_s, 0.0, 10.0), kWhere, "disagree_dwell_s", "must be in [0, 10]");
+  require_key(in_range(p.agree_rad, 0.0, p.disagree_rad), kWhere, "agree_rad",
+              "must be in [0, disagree_rad]");
+  require_key(in_range(p.agree_dwell_s, 0.0, 10.0), kWhere, "agree_dwell_s", "must be in [0, 10]");
+  require_key(p.assist_off_after_s > 0.0, kWhere, "assist_off_after_s", "must be > 0");
+  require_key(in_range(p.assist_off_hold_s, 0.0, 60.0), kWhere, "assist_off_hold_s", "must be in [0, 60]");
+  require_key(p.concern_e2_m > 0.0 && p.concern_e2_m <= 1.0, kWhere, "concern_e2_m", "must be in (0, 1]");
+  require_key(p.concern_e3_rad > 0.0 && p.concern_e3_rad <= 3.15, kWhere, "concern_e3_rad",
+              "must be in (0, pi]");
+  require_key(in_range(p.cruise_speed_m_s, 0.0, 1.0), kWhere, "cruise_speed_m_s", "must be in [0, 1]");
+  require_key(in_range(p.curve_slowdown_m, 0.0, 5.0), kWhere, "curve_slowdown_m", "must be in [0, 5]");
+  require_key(in_range(p.error_slowdown_1_m, 0.0, 20.0), kWhere, "error_slowdown_1_m", "must be in [0, 20]");
+  require_key(in_range(p.heading_slowdown_1_rad, 0.0, 20.0), kWhere, "heading_slowdown_1_rad",
+              "must be in [0, 20]");
+  require_key(in_range(p.gap_speed_factor, 0.0, 1.0), kWhere, "gap_speed_factor", "must be in [0, 1]");
+  require_key(in_range(p.glance_speed_factor, 0.0, 1.0), kWhere, "glance_speed_factor", "must be in [0, 1]");
+  require_key(in_range(p.min_speed_frac, 0.0, 1.0), kWhere, "min_speed_frac", "must be in [0, 1]");
+  require_key(in_range(p.speed_tc_s, 0.01, 5.0), kWhere, "speed_tc_s", "must be in [0.01, 5]");
+  require_key(in_range(p.stop_before_end_m, 0.0, 1.0), kWhere, "stop_before_end_m", "must be in [0, 1]");
+  require_key(in_range(p.glance_base_s, 0.0, 5.0), kWhere, "glance_base_s", "must be in [0, 5]");
+  require_key(in_range(p.glance_per_slit_s, 0.0, 5.0), kWhere, "glance_per_slit_s", "must be in [0, 5]");
+  require_key(in_range(p.glance_attention, 0.0, 1.0), kWhere, "glance_attention", "must be in [0, 1]");
+  require_key(in_range(p.glance_extra_delay_s, 0.0, 2.0), kWhere, "glance_extra_delay_s",
+              "must be in [0, 2]");
+  require_key(p.delay_rate_max > 0.0 && p.delay_rate_max < 1.0, kWhere, "delay_rate_max",
+              "must be in (0, 1)");
+  require_key(in_range(p.attention_tc_s, 0.01, 1.0), kWhere, "attention_tc_s", "must be in [0.01, 1]");
+  require_key(in_range(p.p_correct, 0.0, 1.0), kWhere, "p_correct", "must be in [0, 1]");
 }
 
 double lowpass_gain(double dt_s, double tc_s) { return dt_s / (tc_s + dt_s); }

@@ -8,12 +8,12 @@
 namespace cohelm::haptic_console {
 
 SpeedMap::SpeedMap(const SpeedMapParams& p) : p_(p) {
-  constexpr const char* kWhere = "speed map";
-  require(p.deadband >= 0.0 && p.deadband < 0.5, kWhere, "deadband must be in [0, 0.5)");
-  require(p.v_forward_max_m_s > 0.0 && p.v_forward_max_m_s <= 1.0, kWhere,
-          "v_forward_max_m_s must be in (0, 1]");
-  require(in_range(p.v_reverse_max_m_s, 0.0, 1.0), kWhere, "v_reverse_max_m_s must be in [0, 1]");
-  require(in_range(p.expo, 0.0, 1.0), kWhere, "expo must be in [0, 1]");
+  constexpr const char* kWhere = "speed";
+  require_key(p.deadband >= 0.0 && p.deadband < 0.5, kWhere, "deadband", "must be in [0, 0.5)");
+  require_key(p.v_forward_max_m_s > 0.0 && p.v_forward_max_m_s <= 1.0, kWhere, "v_forward_max_m_s",
+              "must be in (0, 1]");
+  require_key(in_range(p.v_reverse_max_m_s, 0.0, 1.0), kWhere, "v_reverse_max_m_s", "must be in [0, 1]");
+  require_key(in_range(p.expo, 0.0, 1.0), kWhere, "expo", "must be in [0, 1]");
 }
 
 double SpeedMap::speed(double stick_x) const {

@@ -16,14 +16,15 @@ double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 StickModel::StickModel(const StickParams& p) : p_(p) {
   constexpr const char* kWhere = "stick";
-  require(in_range(p.inertia_kg_m2, 1e-5, 0.1), kWhere, "inertia_kg_m2 must be in [1e-5, 0.1]");
-  require(in_range(p.grip_lever_m, 0.02, 0.3), kWhere, "grip_lever_m must be in [0.02, 0.3]");
-  require(in_range(p.viscous_n_s_rad, 0.0, 2.0), kWhere, "viscous_n_s_rad must be in [0, 2]");
-  require(in_range(p.coulomb_n, 0.0, 1.0), kWhere, "coulomb_n must be in [0, 1]");
-  require(p.coulomb_smoothing_rad_s > 0.0 && p.coulomb_smoothing_rad_s <= 1.0, kWhere,
-          "coulomb_smoothing_rad_s must be in (0, 1]");
-  require(in_range(p.spring_n_rad, 0.0, 20.0), kWhere, "spring_n_rad must be in [0, 20]");
-  require(p.phi_max_rad > 0.0 && p.phi_max_rad <= 1.0, kWhere, "phi_max_rad must be in (0, 1]");
+  require_key(in_range(p.inertia_kg_m2, 1e-5, 0.1), kWhere, "inertia_kg_m2", "must be in [1e-5, 0.1]");
+  require_key(in_range(p.grip_lever_m, 0.02, 0.3), kWhere, "grip_lever_m", "must be in [0.02, 0.3]");
+  require_key(in_range(p.viscous_n_s_rad, 0.0, 2.0), kWhere, "viscous_n_s_rad", "must be in [0, 2]");
+  require_key(in_range(p.coulomb_n, 0.0, 1.0), kWhere, "coulomb_n", "must be in [0, 1]");
+  require_key(p.coulomb_smoothing_rad_s > 0.0 && p.coulomb_smoothing_rad_s <= 1.0, kWhere,
+              "coulomb_smoothing_rad_s", "must be in (0, 1]");
+  require_key(in_range(p.spring_n_rad, 0.0, 20.0), kWhere, "spring_n_rad", "must be in [0, 20]");
+  // The stick's travel is configured as yaw.phi_max_rad (one key for both).
+  require_key(p.phi_max_rad > 0.0 && p.phi_max_rad <= 1.0, "yaw", "phi_max_rad", "must be in (0, 1]");
 }
 
 void StickModel::reset(const StickState& s) {

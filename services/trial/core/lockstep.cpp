@@ -60,10 +60,10 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
   control::ControlCore ctl(cp);
   hc::SimConsole console(cfg.console);
   hc::OperatorParams opp = op_params;
-  opp.noise_seed = mix_seed(trial.seed, 11);
+  opp.noise_seed = mix_seed(trial.seed, seeds::kOperatorNoiseStream);
   hc::SimOperator op(opp, operator_world(sc), console.yaw_map(), console.speed_map());
   vs::SimVehicleParams vp = cfg.vehicle;
-  vp.current.seed = mix_seed(trial.seed, 12);
+  vp.current.seed = mix_seed(trial.seed, seeds::kCurrentStream);
   vs::SimVehicle vehicle(vp, sc.vehicle_start);
   vs::CommandGate gate(cfg.gate);
 

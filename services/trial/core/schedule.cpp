@@ -4,13 +4,6 @@ namespace cohelm::trial {
 
 const char* to_string(TrialMode m) { return m == TrialMode::kMc ? "MC" : "CC"; }
 
-std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t z = a + 0x9E3779B97F4A7C15ULL * (b + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
 std::vector<ScheduledTrial> crossover_schedule(int n_participants, std::uint64_t master_seed) {
   std::vector<ScheduledTrial> out;
   for (int p = 1; p <= n_participants; ++p) {

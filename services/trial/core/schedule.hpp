@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "common/seeds/seeds.hpp"
+
 namespace cohelm::trial {
 
 enum class TrialMode { kMc, kCc };
@@ -23,7 +25,7 @@ struct ScheduledTrial {
 /// participant and the mode, so a trial is reproducible on its own.
 std::vector<ScheduledTrial> crossover_schedule(int n_participants, std::uint64_t master_seed);
 
-/// A 64-bit mix (splitmix64) used to derive seeds.
-std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b);
+/// A 64-bit mix (splitmix64) used to derive seeds (common/seeds/seeds.hpp).
+using seeds::mix_seed;
 
 }  // namespace cohelm::trial

@@ -17,11 +17,6 @@ using geometry::Vec2;
 
 Vec2 left_of(Vec2 t) { return {-t.y, t.x}; }
 
-// Roots of the crossing farther than this along the fit are extrapolation, not tape.
-constexpr double kMaxCrossingM = 1.5;
-// P^2 / (4 A) of a tape piece at least ~1.7 widths long; a disc has pi.
-constexpr double kMinElongation = 4.0;
-
 Vec2 unit(Vec2 v) {
   const double n = geometry::norm(v);
   return n > 0.0 ? (1.0 / n) * v : Vec2{1.0, 0.0};
@@ -298,17 +293,39 @@ TapeDetector::TapeDetector(const TapeParams& params) : params_(params) {
   }
 }
 
+// The state of one frame's local fit, from the initial frame to the measurement.
+struct TapeDetector::Fit {
+  double px_per_m{0.0};
+  Vec2 ref_body;     // the reference point, body frame, m
+  cv::Point2f seed;  // pixel of the selected component nearest the lateral axis' crossing
+  std::vector<Profile> profiles;
+  std::vector<std::uint8_t> use;  // profiles in the final fit
+  Quad q;
+  double a_star{0.0};  // the crossing, along the used frame's tangent, m
+  double shift{1e9};   // how far the last re-centring moved the window, m
+  Frame used;          // the frame the final fit was made in
+};
+
 TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, double h_m,
                                   const TapePrior& prior) {
-  const TapeParams& p = params_;
   if (image.empty() || (image.type() != CV_8UC3 && image.type() != CV_8UC1)) {
     return failed(ObservationStatus::kBadFrame, "unsupported image type");
   }
   if (!std::isfinite(h_m) || h_m <= 0.0 || !(cam.fx_px > 0.0) || !(cam.fy_px > 0.0)) {
     return failed(ObservationStatus::kNoCameraDistance, "camera distance or intrinsics not usable");
   }
+  segment(image);
+  Fit fit;
+  fit.px_per_m = cam.fx_px / h_m;
+  fit.ref_body = cam.offset_body_m;
+  if (auto f = select_component(cam, h_m, fit)) return *f;
+  if (auto f = fit_centreline(cam, h_m, fit)) return *f;
+  if (auto f = check_crossing(fit)) return *f;
+  return measure(fit, prior);
+}
 
-  // --- Segmentation ---------------------------------------------------------------
+void TapeDetector::segment(const cv::Mat& image) {
+  const TapeParams& p = params_;
   if (image.type() == CV_8UC3) {
     // The _FULL variant maps hue to 0..255, finer than 0..180 and without wrap surprises.
     cv::cvtColor(image, hsv_, cv::COLOR_BGR2HSV_FULL);
@@ -335,23 +352,24 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
     cv::inRange(image, cv::Scalar(p.colour.gray_min), cv::Scalar(p.colour.gray_max), mask_);
   }
   if (!kernel_.empty()) cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, kernel_);
+}
 
-  // --- Components: keep the tape-like ones, pick the nearest to the reference point --
-  const double px_per_m = cam.fx_px / h_m;
+std::optional<TapeEstimate> TapeDetector::select_component(const CameraModel& cam, double h_m, Fit& fit) {
+  const TapeParams& p = params_;
+  const double px_per_m = fit.px_per_m;
   const double w_px = p.tape_width_m * px_per_m;
   const double min_len_px = p.min_length_m * px_per_m;
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask_, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  const Vec2 ref_body = cam.offset_body_m;
-  const Pixel ref_px = geometry::project_body(cam, ref_body, h_m);
+  const Pixel ref_px = geometry::project_body(cam, fit.ref_body, h_m);
   const cv::Point2f ref_pt(static_cast<float>(ref_px.u), static_cast<float>(ref_px.v));
   std::vector<int> accepted;
   int rejected = 0;
   for (std::size_t i = 0; i < contours.size(); ++i) {
     const std::vector<cv::Point>& c = contours[i];
     const double area = cv::contourArea(c);
-    if (area < 0.5 * w_px * min_len_px) {
-      if (area > 0.25 * w_px * w_px) ++rejected;
+    if (area < p.min_area_frac * w_px * min_len_px) {
+      if (area > p.rejected_area_frac * w_px * w_px) ++rejected;
       continue;
     }
     const double perim = cv::arcLength(c, true);
@@ -359,7 +377,8 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
     // P^2 / 4A is L/w + 2 + w/L for an L x w strip and pi for any disc: blobs
     // (targets, reflections, tape-coloured decoys) are not elongated enough.
     const double elongation = perim * perim / (4.0 * area);
-    if (w_est < 0.5 * w_px || w_est > 1.5 * w_px || elongation < kMinElongation) {
+    if (w_est < p.region_width_min * w_px || w_est > p.region_width_max * w_px ||
+        elongation < p.min_elongation) {
       ++rejected;
       continue;
     }
@@ -424,8 +443,15 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   sel_.setTo(0);
   cv::drawContours(sel_, contours, best, cv::Scalar(255), cv::FILLED);
   cv::bitwise_and(sel_, mask_, sel_);
+  fit.seed = seed;
+  return std::nullopt;
+}
 
-  // --- Initial frame from the component's moments around the seed -----------------
+std::optional<TapeEstimate> TapeDetector::fit_centreline(const CameraModel& cam, double h_m, Fit& fit) {
+  const TapeParams& p = params_;
+  const double px_per_m = fit.px_per_m;
+  const cv::Point2f seed = fit.seed;
+  // The initial frame from the component's moments around the seed.
   const int half = std::max(3, static_cast<int>(p.fit_half_length_m * px_per_m));
   const cv::Rect roi =
       cv::Rect(static_cast<int>(seed.x) - half, static_cast<int>(seed.y) - half, 2 * half + 1, 2 * half + 1) &
@@ -441,19 +467,23 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   fr.t = unit({-std::sin(phi) / cam.fy_px, std::cos(phi) / cam.fx_px});
   fr.n = left_of(fr.t);
 
-  // --- Local fit, re-centred on the crossing with the lateral axis ------------------
+  // The local fit, re-centred on the crossing with the lateral axis.
   const double A = p.fit_half_length_m;
   const int K = std::max(1, static_cast<int>(std::lround(A / p.station_step_m)));
-  ProbeSetup ps{&sel_, &cam, h_m, 2.0 * p.tape_width_m, 0.5 / px_per_m, p.tape_width_m, p.width_tol};
+  ProbeSetup ps{&sel_,
+                &cam,
+                h_m,
+                p.profile_half_span_widths * p.tape_width_m,
+                p.profile_step_px / px_per_m,
+                p.tape_width_m,
+                p.width_tol};
   std::vector<double> vals;
   std::vector<std::uint8_t> inside;
-  std::vector<Profile> profiles;
-  std::vector<std::uint8_t> use;
+  std::vector<Profile>& profiles = fit.profiles;
+  std::vector<std::uint8_t>& use = fit.use;
   const double weight_half = p.weighted_fit ? A + p.station_step_m : 0.0;
-  Quad q;
-  double a_star = 0.0;
-  double shift = 1e9;
-  Frame used = fr;
+  Quad& q = fit.q;
+  fit.used = fr;
   for (int it = 0; it < p.max_iterations; ++it) {
     profiles.clear();
     for (int k = -K; k <= K; ++k) profiles.push_back(probe(ps, fr, k * p.station_step_m, vals, inside));
@@ -486,7 +516,7 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
       if (use[i]) ss += std::pow(profiles[i].mid - q.at(profiles[i].a), 2);
     }
     const double rms0 = std::sqrt(ss / static_cast<double>(n_ok));
-    const double gate = std::max(3.0 * rms0, 0.15 * p.tape_width_m);
+    const double gate = std::max(p.outlier_rms_factor * rms0, p.outlier_min_widths * p.tape_width_m);
     bool dropped = false;
     for (std::size_t i = 0; i < profiles.size(); ++i) {
       if (use[i] && std::abs(profiles[i].mid - q.at(profiles[i].a)) > gate) {
@@ -497,32 +527,47 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
     if (dropped && !fit_quad(profiles, use, weight_half, q)) {
       return failed(ObservationStatus::kLowConfidence, "centreline fit failed");
     }
-    const std::optional<double> root = crossing_param(q, fr, ref_body, kMaxCrossingM);
+    const std::optional<double> root = crossing_param(q, fr, fit.ref_body, p.max_crossing_m);
     if (!root) {
       return failed(ObservationStatus::kOutOfView,
                     "the tape does not cross the lateral axis near the reference point");
     }
     // Long jumps go through several windows: the quadratic is only trusted near its data.
-    a_star = std::clamp(*root, -A, A);
-    used = fr;
-    const Vec2 cross = fr.o + a_star * fr.t + q.at(a_star) * fr.n;
-    shift = geometry::norm(cross - fr.o);
+    fit.a_star = std::clamp(*root, -A, A);
+    fit.used = fr;
+    const Vec2 cross = fr.o + fit.a_star * fr.t + q.at(fit.a_star) * fr.n;
+    fit.shift = geometry::norm(cross - fr.o);
     Frame next;
     next.o = cross;
-    next.t = unit(fr.t + q.slope(a_star) * fr.n);
+    next.t = unit(fr.t + q.slope(fit.a_star) * fr.n);
     next.n = left_of(next.t);
     fr = next;
-    if (shift < 1e-3) break;
+    if (fit.shift < p.settled_shift_m) break;
   }
-  // --- Is the tape really there at the crossing? (gaps, tape ends, image border) ---
-  // Checked before convergence: a window stuck at a tape end is a gap, not a bad fit.
-  for (const Profile& pr : profiles) {
-    if (std::abs(pr.a - a_star) <= std::max(p.end_margin_m, 0.5 * p.station_step_m) &&
+  return std::nullopt;
+}
+
+std::optional<TapeEstimate> TapeDetector::check_crossing(const Fit& fit) const {
+  const TapeParams& p = params_;
+  // Is the tape really there at the crossing (gaps, tape ends, image border)? Checked
+  // before convergence: a window stuck at a tape end is a gap, not a bad fit.
+  for (const Profile& pr : fit.profiles) {
+    if (std::abs(pr.a - fit.a_star) <= std::max(p.end_margin_m, 0.5 * p.station_step_m) &&
         pr.result != Probe::kOk) {
       return failed(status_of(pr.result), reason_of(pr.result));
     }
   }
-  if (shift > 0.01) return failed(ObservationStatus::kLowConfidence, "centreline fit did not settle");
+  if (fit.shift > p.unsettled_shift_m)
+    return failed(ObservationStatus::kLowConfidence, "centreline fit did not settle");
+  return std::nullopt;
+}
+
+TapeEstimate TapeDetector::measure(const Fit& fit, const TapePrior& prior) const {
+  const TapeParams& p = params_;
+  const Quad& q = fit.q;
+  const Frame& used = fit.used;
+  const double a_star = fit.a_star;
+  const std::vector<Profile>& profiles = fit.profiles;
   const Vec2 cross = used.o + a_star * used.t + q.at(a_star) * used.n;
 
   TapeEstimate e;
@@ -539,7 +584,7 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   if (std::abs(tangent.x) < std::cos(p.max_abs_e3_rad)) {
     return failed(ObservationStatus::kLowConfidence, "tape nearly parallel to the lateral axis");
   }
-  e.e2_m = cross.y - ref_body.y;
+  e.e2_m = cross.y - fit.ref_body.y;
   e.e3_rad = geometry::wrap_pi(std::atan2(tangent.y, tangent.x));
   e.rho_fit_1_m = rho;
 
@@ -548,7 +593,7 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   double ss = 0.0;
   for (std::size_t i = 0; i < profiles.size(); ++i) {
     if (profiles[i].result != Probe::kOutside) ++n_in_view;
-    if (!use[i]) continue;
+    if (!fit.use[i]) continue;
     widths.push_back(profiles[i].width);
     ss += std::pow(profiles[i].mid - q.at(profiles[i].a), 2);
   }
@@ -559,10 +604,12 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   e.width_m = widths[widths.size() / 2];
   const double coverage =
       static_cast<double>(widths.size()) / static_cast<double>(std::max<std::size_t>(1, n_in_view));
-  const double q_fit = std::exp(-std::pow(e.rms_m / (0.1 * p.tape_width_m), 2));
-  // Up to 10 % off is blur and the saturation threshold widening the edges, not doubt.
-  const double q_width = std::clamp(
-      1.0 - std::max(0.0, std::abs(e.width_m / p.tape_width_m - 1.0) - 0.1) / (p.width_tol - 0.1), 0.0, 1.0);
+  const double q_fit = std::exp(-std::pow(e.rms_m / (p.confidence_rms_widths * p.tape_width_m), 2));
+  // Up to width_slack off is blur and the saturation threshold widening the edges, not doubt.
+  const double q_width =
+      std::clamp(1.0 - std::max(0.0, std::abs(e.width_m / p.tape_width_m - 1.0) - p.width_slack) /
+                           (p.width_tol - p.width_slack),
+                 0.0, 1.0);
   e.confidence = std::clamp(coverage * q_fit * q_width, 0.0, 1.0);
   e.status = ObservationStatus::kOk;
   return e;

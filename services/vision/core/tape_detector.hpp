@@ -24,6 +24,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -74,6 +75,44 @@ struct TapeParams {
   int max_iterations{6};
   /// Fewer good profiles -> LOW_CONFIDENCE. Default 6, range 3..100.
   int min_samples{6};
+
+  // The tunables below are no config keys: their defaults are the tuned values the vision
+  // tests and figures rest on. w is the tape width in pixels, L min_length_m in pixels.
+  /// A region smaller than this x w x L is no tape candidate. Default 0.5, 1.
+  double min_area_frac{0.5};
+  /// ... and is counted as a rejected tape-coloured region (reason "no tape-shaped region")
+  /// when larger than this x w^2. Default 0.25, 1.
+  double rejected_area_frac{0.25};
+  /// A region's width estimate 2 area / perimeter must lie in [region_width_min,
+  /// region_width_max] x w. Defaults 0.5 and 1.5, 1.
+  double region_width_min{0.5};
+  double region_width_max{1.5};
+  /// Elongation P^2 / (4 area) below this is a blob (a disc has pi; a tape piece ~1.7
+  /// widths long has 4). Default 4, 1.
+  double min_elongation{4.0};
+  /// A profile looks this many tape widths to each side of the expected centreline.
+  /// Default 2, 1.
+  double profile_half_span_widths{2.0};
+  /// Sampling step along a profile. Default 0.5 (sub-pixel edges), px.
+  double profile_step_px{0.5};
+  /// Outlier gate of the fit: a profile further from the first fit than max(this x RMS,
+  /// outlier_min_widths x tape width) is dropped once. Default 3, 1.
+  double outlier_rms_factor{3.0};
+  /// Floor of that gate, in tape widths. Default 0.15, 1.
+  double outlier_min_widths{0.15};
+  /// A crossing further than this along the fit is extrapolation, not tape (OUT_OF_VIEW).
+  /// Default 1.5, m.
+  double max_crossing_m{1.5};
+  /// The re-centring stops when it moves the window less than this. Default 0.001, m.
+  double settled_shift_m{1e-3};
+  /// After max_iterations a window still moving more than this -> LOW_CONFIDENCE ("did not
+  /// settle"). Default 0.01, m.
+  double unsettled_shift_m{0.01};
+  /// Fit residual at which the confidence's fit factor is exp(-1), in tape widths. Default 0.1, 1.
+  double confidence_rms_widths{0.1};
+  /// Width error (share of tape_width_m) taken as blur, not doubt, in the confidence; below
+  /// width_tol. Default 0.1, 1.
+  double width_slack{0.1};
 };
 
 /// Direction hint for orienting the tangent (the previous estimate).
@@ -108,6 +147,21 @@ class TapeDetector {
   const TapeParams& params() const { return params_; }
 
  private:
+  // detect() in named steps; each returns the failed estimate that ends it, or nullopt.
+  struct Fit;  // one frame's local fit (tape_detector.cpp)
+  /// 1. Tape-coloured pixels into mask_ (colour or intensity window, then the opening).
+  void segment(const cv::Mat& image);
+  /// 2. The tape-shaped region the lateral axis crosses nearest the reference point
+  ///    (else the one nearest it) into sel_, and its seed pixel.
+  std::optional<TapeEstimate> select_component(const geometry::CameraModel& cam, double h_m, Fit& fit);
+  /// 3. The initial frame from the region's moments, then profiles and the local quadratic
+  ///    centreline, re-centred on the crossing with the lateral axis until it settles.
+  std::optional<TapeEstimate> fit_centreline(const geometry::CameraModel& cam, double h_m, Fit& fit);
+  /// 4. Tape present at the crossing (gaps, tape ends, image border) and the fit settled.
+  std::optional<TapeEstimate> check_crossing(const Fit& fit) const;
+  /// 5. e2, e3 and curvature at the crossing, oriented by the prior; width and confidence.
+  TapeEstimate measure(const Fit& fit, const TapePrior& prior) const;
+
   TapeParams params_;
   cv::Mat hsv_, mask_, mask2_, sel_, kernel_;
 };

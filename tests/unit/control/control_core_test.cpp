@@ -60,18 +60,34 @@ ControlOutputs engage(ControlCore& core, std::int64_t& t, double V, double phi, 
   return o;
 }
 
-TEST(ControlCore, RejectsBadParams) {
+// The core checks only the rules between fields (each key's own range is declared and
+// enforced by control's describe(): unit_control_config) and names the key it rejects.
+TEST(ControlCore, RejectsParamsThatBreakARuleBetweenFields) {
   ControlParams p;
-  EXPECT_EQ(validate_params(p), "");
-  p.c0_1_s = 0.0;
-  EXPECT_NE(validate_params(p).find("c0_1_s"), std::string::npos);
+  EXPECT_NO_THROW(check_params(p));
+  auto key_of = [](const ControlParams& q) {
+    try {
+      check_params(q);
+    } catch (const config::KeyError& e) {
+      return e.key();
+    }
+    return std::string();
+  };
+  p.phi_deadband_rad = 0.3;  // more than half the travel
+  EXPECT_EQ(key_of(p), "stick.phi_deadband_rad");
   EXPECT_THROW(ControlCore{p}, std::invalid_argument);
   p = {};
-  p.phi_deadband_rad = 0.3;  // more than half the travel
-  EXPECT_NE(validate_params(p).find("phi_deadband_rad"), std::string::npos);
+  p.guidance_bridge_rad_s = 0.06;  // more than omega_max / 10
+  EXPECT_EQ(key_of(p), "guidance.guidance_bridge_rad_s");
   p = {};
-  p.blend_time_s = kNaN;
-  EXPECT_NE(validate_params(p).find("blend_time_s"), std::string::npos);
+  p.phi_input_max_rad = 0.3;  // less than the travel
+  EXPECT_EQ(key_of(p), "inputs.phi_input_max_rad");
+  p = {};
+  p.e3_margin_rad = 1.0;  // leaves less than feedforward_fade_rad = 0.3 for the fade
+  EXPECT_EQ(key_of(p), "law.feedforward_fade_rad");
+  p = {};
+  p.phi_deadband_rad = kNaN;
+  EXPECT_EQ(key_of(p), "stick.phi_deadband_rad");
 }
 
 TEST(ControlCore, ManualModeOutputIsTheStick) {
