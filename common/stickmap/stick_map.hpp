@@ -19,6 +19,7 @@ struct StickShape {
   double phi_max_rad{0.35};       ///< full travel, > 0, rad
   double phi_deadband_rad{0.02};  ///< dead band, [0, phi_max / 2), rad
   double rounding{0.2};           ///< fraction of the live travel rounded at each end, [0, 0.5], 1
+  bool operator==(const StickShape&) const = default;
 };
 
 /// h(phi): yaw rate for a stick angle, in [-omega_max, omega_max], rad/s.

@@ -18,11 +18,11 @@ law:
   curvature_margin: 0.2  # [0.01, 0.9] 1; the law is evaluated with e2 clamped so that 1 + rho e2 / cos e3 >= this (domain D)
 limits:
   v_max_m_s: 0.35  # (0, 2] m/s; limit of |v_xi| and |v_eta|; the translation is scaled keeping its direction
-  omega_max_rad_s: 0.5  # (0, 3] rad/s; limit of |omega| and |u|, and the saturation value of h
-stick:
-  phi_max_rad: 0.35  # (0, 1.5] rad; lateral stick angle at which h reaches omega_max
-  phi_deadband_rad: 0.02  # [0, 0.75] rad; |phi_y| below this gives h = 0; at most phi_max_rad / 2
-  stick_rounding: 0.2  # [0.01, 0.5] 1; fraction of the live travel rounded quadratically at each end of h
+stick_map:
+  omega_max_rad_s: 0.5  # (0, 3] rad/s; yaw rate at full stick travel, h's saturation (control: also the limit of |omega| and |u|)
+  phi_max_rad: 0.35  # (0, 1] rad; full lateral stick travel, where h reaches omega_max (the simulated stick's stops)
+  phi_deadband_rad: 0.02  # [0, 0.5] rad; |phi_y| below this gives h = 0; below phi_max_rad / 2
+  rounding: 0.2  # [0.01, 0.5] 1; fraction of the live travel rounded quadratically at each end of h
 guidance:
   guidance_bridge_rad_s: 0.005  # [0, 0.3] rad/s; |u| below this maps to a straight ramp of stick targets (continuous phi_d at u = 0); at most omega_max_rad_s / 10; 0: exact inverse
   guidance_kp_n_rad: 4  # [0, 100] N/rad; guidance stiffness toward phi_d, scaled by the blend weight

@@ -40,11 +40,11 @@ speed:
   v_forward_max_m_s: 0.3  # [0.001, 1] m/s; V at full forward stick
   v_reverse_max_m_s: 0.15  # [0, 1] m/s; |V| at full reverse stick (0: no reversing)
   expo: 0.3  # [0, 1] 1; cubic share of the speed curve
-yaw:
-  omega_max_rad_s: 0.5  # [0.001, 3] rad/s; yaw rate at full travel; must equal control's limits.omega_max_rad_s
-  phi_max_rad: 0.35  # [0.001, 1] rad; full stick travel (also the simulated stick's stops); must equal control's stick.phi_max_rad
-  phi_deadband_rad: 0.02  # [0, 0.5] rad; dead band of h; below phi_max_rad / 2; must equal control's stick.phi_deadband_rad
-  rounding_frac: 0.2  # [0, 0.5] 1; share of the live travel rounded at each end of h; must equal control's stick.stick_rounding
+stick_map:
+  omega_max_rad_s: 0.5  # (0, 3] rad/s; yaw rate at full stick travel, h's saturation (control: also the limit of |omega| and |u|)
+  phi_max_rad: 0.35  # (0, 1] rad; full lateral stick travel, where h reaches omega_max (the simulated stick's stops)
+  phi_deadband_rad: 0.02  # [0, 0.5] rad; |phi_y| below this gives h = 0; below phi_max_rad / 2
+  rounding: 0.2  # [0.01, 0.5] 1; fraction of the live travel rounded quadratically at each end of h
 sim:
   hand: "operator"  # one of: operator none; sim device: the simulated operator's hand on the stick, or none (--hand overrides)
   fixed_stick_x: 0  # [-1, 1] 1; sim device, hand none: longitudinal stick position
@@ -105,7 +105,7 @@ operator:
 sdl:
   device_index: -1  # [-1, 63] 1; SDL joystick index; -1: the first whose name matches
   name_contains: ""  # any text; accept only a joystick whose name contains this (empty: any)
-  lateral_axis: 0  # [0, 15] 1; axis giving phi_y (full deflection = yaw.phi_max_rad)
+  lateral_axis: 0  # [0, 15] 1; axis giving phi_y (full deflection = stick_map.phi_max_rad)
   lateral_invert: true  # true or false; negate the lateral axis (SDL: > 0 right; phi_y: > 0 left)
   longitudinal_axis: 1  # [0, 15] 1; axis giving stick_x
   longitudinal_invert: true  # true or false; negate the longitudinal axis (SDL: > 0 back; stick_x: > 0 forward)

@@ -10,6 +10,6 @@ cohelm_library(control_core
 # runner (which loads control.yaml the same way, so a lockstep study runs with the
 # parameters the live service uses) link it.
 cohelm_library(control_config SOURCES control_config.cpp
-  PUBLIC_LIBS control_core cohelm_config cohelm_dds_config)
+  PUBLIC_LIBS control_core cohelm_config cohelm_dds_config cohelm_stickmap_config)
 cohelm_library(control_node SOURCES control_node.cpp PUBLIC_LIBS control_config cohelm_runtime cohelm_dds)
 cohelm_executable(control SOURCES main.cpp LIBS control_node)

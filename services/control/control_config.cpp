@@ -1,6 +1,7 @@
 #include "services/control/control_config.hpp"
 
 #include "common/geometry/frames.hpp"
+#include "common/stickmap/stick_map_config.hpp"
 
 namespace cohelm::control {
 
@@ -43,15 +44,8 @@ void describe(config::Binder& b, Config& c) {
 
   b.positive("limits.v_max_m_s", p.v_max_m_s, 2.0, "m/s",
              "limit of |v_xi| and |v_eta|; the translation is scaled keeping its direction");
-  b.positive("limits.omega_max_rad_s", p.omega_max_rad_s, 3.0, "rad/s",
-             "limit of |omega| and |u|, and the saturation value of h");
 
-  b.positive("stick.phi_max_rad", p.phi_max_rad, 1.5, "rad",
-             "lateral stick angle at which h reaches omega_max");
-  b.num("stick.phi_deadband_rad", p.phi_deadband_rad, 0.0, 0.75, "rad",
-        "|phi_y| below this gives h = 0; at most phi_max_rad / 2");
-  b.num("stick.stick_rounding", p.stick_rounding, 0.01, 0.5, "1",
-        "fraction of the live travel rounded quadratically at each end of h");
+  stickmap::describe(b, c.stick_map);
 
   b.num("guidance.guidance_bridge_rad_s", p.guidance_bridge_rad_s, 0.0, 0.3, "rad/s",
         "|u| below this maps to a straight ramp of stick targets (continuous phi_d at u = 0); at most "
@@ -91,6 +85,10 @@ void describe(config::Binder& b, Config& c) {
 
 ControlParams core_params(const Config& c) {
   ControlParams p = c.law;
+  p.omega_max_rad_s = c.stick_map.omega_max_rad_s;
+  p.phi_max_rad = c.stick_map.phi_max_rad;
+  p.phi_deadband_rad = c.stick_map.phi_deadband_rad;
+  p.stick_rounding = c.stick_map.rounding;
   p.initial_mode = c.default_mode == "cc" ? Mode::kCc : Mode::kMc;
   try {
     check_params(p);

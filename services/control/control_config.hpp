@@ -9,6 +9,7 @@
 #include "common/config/config.hpp"
 #include "common/dds/qos_config.hpp"
 #include "common/dds/topics.hpp"
+#include "common/stickmap/stick_map.hpp"
 #include "services/control/core/control_params.hpp"
 
 namespace cohelm::control {
@@ -32,6 +33,9 @@ struct Config {
   /// Every field of the core (keys law.*, limits.*, stick.*, guidance.*, timeouts.*,
   /// blend.*, inputs.*, each named after its field); initial_mode comes from default_mode.
   ControlParams law;
+  /// h (keys stick_map.*, common/stickmap): law's omega_max_rad_s, phi_max_rad,
+  /// phi_deadband_rad and stick_rounding come from here.
+  stickmap::StickShape stick_map;
   dds::QosConfig qos;
   dds::topics::Names topics;
 };

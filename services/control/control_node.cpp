@@ -261,7 +261,7 @@ class ControlNode {
     }
     if (k_max * p.v_max_m_s > p.omega_max_rad_s) {
       ctx_.log().warn(
-          "the tightest arc needs {:.3f} rad/s at limits.v_max_m_s = {} m/s, above limits.omega_max_rad_s "
+          "the tightest arc needs {:.3f} rad/s at limits.v_max_m_s = {} m/s, above stick_map.omega_max_rad_s "
           "= {}: the vehicle cannot follow it faster than V = {:.3f} m/s",
           k_max * p.v_max_m_s, p.v_max_m_s, p.omega_max_rad_s, p.omega_max_rad_s / k_max);
     }

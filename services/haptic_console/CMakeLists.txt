@@ -18,7 +18,7 @@ cohelm_library(haptic_console_display
 # display.hpp's types): the node and the trial runner link it.
 cohelm_library(haptic_console_config
   SOURCES haptic_console_config.cpp
-  PUBLIC_LIBS haptic_console_core cohelm_config cohelm_dds_config cohelm_geometry opencv_core)
+  PUBLIC_LIBS haptic_console_core cohelm_config cohelm_dds_config cohelm_stickmap_config cohelm_geometry opencv_core)
 
 # The node: threads, DDS I/O.
 cohelm_library(haptic_console_node

@@ -205,7 +205,7 @@ class ConsoleNode {
     trial_.population_seed = static_cast<std::uint64_t>(cfg.population_seed);
     trial_.trial_seed = static_cast<std::uint64_t>(cfg.trial_seed);
     model_.device = cfg.device;
-    model_.phi_max_rad = cfg.console.yaw.phi_max_rad;
+    model_.phi_max_rad = cfg.stick_map.phi_max_rad;
   }
 
   int spin() {

@@ -1,5 +1,7 @@
 #include "services/haptic_console/haptic_console_config.hpp"
 
+#include "common/stickmap/stick_map_config.hpp"
+
 namespace cohelm::haptic_console {
 
 // ---------------------------------------------------------------- configuration
@@ -67,15 +69,7 @@ void describe(config::Binder& b, Config& c) {
         "|V| at full reverse stick (0: no reversing)");
   b.num("speed.expo", sp.expo, 0.0, 1.0, "1", "cubic share of the speed curve");
 
-  YawMapParams& y = c.console.yaw;
-  b.num("yaw.omega_max_rad_s", y.omega_max_rad_s, 0.001, 3.0, "rad/s",
-        "yaw rate at full travel; must equal control's limits.omega_max_rad_s");
-  b.num("yaw.phi_max_rad", y.phi_max_rad, 0.001, 1.0, "rad",
-        "full stick travel (also the simulated stick's stops); must equal control's stick.phi_max_rad");
-  b.num("yaw.phi_deadband_rad", y.phi_deadband_rad, 0.0, 0.5, "rad",
-        "dead band of h; below phi_max_rad / 2; must equal control's stick.phi_deadband_rad");
-  b.num("yaw.rounding_frac", y.rounding_frac, 0.0, 0.5, "1",
-        "share of the live travel rounded at each end of h; must equal control's stick.stick_rounding");
+  stickmap::describe(b, c.stick_map);
 
   b.text("sim.hand", c.hand,
          "sim device: the simulated operator's hand on the stick, or none (--hand overrides)",
@@ -171,7 +165,7 @@ void describe(config::Binder& b, Config& c) {
   b.text("sdl.name_contains", d.name_contains,
          "accept only a joystick whose name contains this (empty: any)");
   b.integer("sdl.lateral_axis", d.lateral_axis, 0, 15, "1",
-            "axis giving phi_y (full deflection = yaw.phi_max_rad)");
+            "axis giving phi_y (full deflection = stick_map.phi_max_rad)");
   b.flag("sdl.lateral_invert", d.lateral_invert, "negate the lateral axis (SDL: > 0 right; phi_y: > 0 left)");
   b.integer("sdl.longitudinal_axis", d.longitudinal_axis, 0, 15, "1", "axis giving stick_x");
   b.flag("sdl.longitudinal_invert", d.longitudinal_invert,
@@ -216,7 +210,9 @@ void describe(config::Binder& b, Config& c) {
 
 ConsoleParams console_params(const Config& c) {
   ConsoleParams p = c.console;
-  p.stick.phi_max_rad = p.yaw.phi_max_rad;  // one key for the travel
+  p.yaw = {c.stick_map.omega_max_rad_s, c.stick_map.phi_max_rad, c.stick_map.phi_deadband_rad,
+           c.stick_map.rounding};
+  p.stick.phi_max_rad = c.stick_map.phi_max_rad;  // one key for the travel
   return p;
 }
 

@@ -11,6 +11,7 @@
 #include "common/config/config.hpp"
 #include "common/dds/qos_config.hpp"
 #include "common/dds/topics.hpp"
+#include "common/stickmap/stick_map.hpp"
 #include "services/haptic_console/core/console.hpp"
 #include "services/haptic_console/core/sim_operator.hpp"
 #include "services/haptic_console/devices/sdl_device.hpp"
@@ -50,7 +51,10 @@ struct Config {
   /// Loop statistics log line every this long; default 10, range [0, 3600], s (0: only at the end).
   double stats_period_s{10.0};
   LoopParams loop{};
-  /// stick.*, haptic.*, speed.*, yaw.* (stick.phi_max_rad is yaw.phi_max_rad).
+  /// h (keys stick_map.*, common/stickmap), the same key set control reads: console.yaw and
+  /// the simulated stick's travel come from here (console_params()).
+  stickmap::StickShape stick_map{};
+  /// stick.*, haptic.*, speed.* (yaw and stick.phi_max_rad are filled from stick_map).
   ConsoleParams console{};
   // The simulated device.
   /// "operator" (the simulated operator's hand) or "none" (--hand overrides). Default "operator".
@@ -78,7 +82,7 @@ void describe(config::Binder& b, Config& c);
 /// config::ConfigError naming the key.
 void validate(const Config& c);
 
-/// The core's parameters of a loaded Config (the simulated stick's travel is yaw.phi_max_rad).
+/// The core's parameters of a loaded Config (the simulated stick's travel is stick_map.phi_max_rad).
 ConsoleParams console_params(const Config& c);
 
 /// console.default_mode as a ModeRequest.

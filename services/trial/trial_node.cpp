@@ -126,17 +126,14 @@ LockstepConfig lockstep_config(const Config& cfg) {
   const auto hc_cfg = config::load<haptic_console::Config>(
       service_config(cfg.haptic_console_config, "haptic_console"), {}, &haptic_console::describe);
   haptic_console::validate(hc_cfg);
-  lc.console = hc_cfg.console;
+  lc.console = haptic_console::console_params(hc_cfg);
   lc.operator_base = hc_cfg.op;
-  // The console's yaw map must be control's h, or the operator would aim the stick at a
-  // different yaw rate than the vehicle then turns with.
-  const auto& y = lc.console.yaw;
-  const auto& c = lc.control;
-  if (y.omega_max_rad_s != c.omega_max_rad_s || y.phi_max_rad != c.phi_max_rad ||
-      y.phi_deadband_rad != c.phi_deadband_rad || y.rounding_frac != c.stick_rounding)
+  // Both files bind the same stick_map.* keys; their values must agree too, or the
+  // operator would aim the stick at a different yaw rate than the vehicle then turns with.
+  if (hc_cfg.stick_map != cc.stick_map)
     throw config::ConfigError(
-        "haptic_console yaw.* and control stick.*/limits.omega_max_rad_s describe different "
-        "stick maps; they must be the same h");
+        "stick_map.*: haptic_console's and control's files describe different stick maps; they must be "
+        "the same h");
   return lc;
 }
 

@@ -134,8 +134,8 @@
 - id: trial-stickmap-check-dropped
   what: the study no longer compares the console's yaw map with control's h
   file: services/trial/trial_node.cpp
-  original: "if (y.omega_max_rad_s != c.omega_max_rad_s || y.phi_max_rad != c.phi_max_rad ||"
-  replacement: "if (y.phi_max_rad != c.phi_max_rad ||"
+  original: "if (hc_cfg.stick_map != cc.stick_map)"
+  replacement: "if (hc_cfg.stick_map.phi_max_rad != cc.stick_map.phi_max_rad)"
   targets: it_service_config trial recorder control vehicle_io vision haptic_console
   tests: "^it_service_config$"
 

@@ -18,12 +18,12 @@ void check_params(const ControlParams& p) {
   const Rule rules[] = {
       {"law.feedforward_fade_rad", p.feedforward_fade_rad, 0.01,
        0.5 * (0.5 * geometry::kPi - p.e3_margin_rad), "at most (pi/2 - law.e3_margin_rad) / 2"},
-      {"stick.phi_deadband_rad", p.phi_deadband_rad, 0.0, 0.5 * p.phi_max_rad,
-       "at most stick.phi_max_rad / 2"},
+      {"stick_map.phi_deadband_rad", p.phi_deadband_rad, 0.0, 0.5 * p.phi_max_rad,
+       "at most stick_map.phi_max_rad / 2"},
       {"guidance.guidance_bridge_rad_s", p.guidance_bridge_rad_s, 0.0, 0.1 * p.omega_max_rad_s,
-       "at most limits.omega_max_rad_s / 10"},
+       "at most stick_map.omega_max_rad_s / 10"},
       {"inputs.phi_input_max_rad", p.phi_input_max_rad, p.phi_max_rad, stickmap::kGuidancePhiMaxRad,
-       "at least stick.phi_max_rad"},
+       "at least stick_map.phi_max_rad"},
   };
   for (const Rule& r : rules) {
     if (!(r.value >= r.lo && r.value <= r.hi)) {

@@ -9,7 +9,7 @@ namespace cohelm::haptic_console {
 
 SimConsole::SimConsole(const ConsoleParams& p)
     : stick_(p.stick), haptic_(p.haptic), speed_(p.speed), yaw_(p.yaw) {
-  require_key(std::abs(p.stick.phi_max_rad - p.yaw.phi_max_rad) <= 1e-9, "yaw", "phi_max_rad",
+  require_key(std::abs(p.stick.phi_max_rad - p.yaw.phi_max_rad) <= 1e-9, "stick_map", "phi_max_rad",
               "must equal the simulated stick's travel (stick.phi_max_rad)");
 }
 

@@ -23,8 +23,8 @@ StickModel::StickModel(const StickParams& p) : p_(p) {
   require_key(p.coulomb_smoothing_rad_s > 0.0 && p.coulomb_smoothing_rad_s <= 1.0, kWhere,
               "coulomb_smoothing_rad_s", "must be in (0, 1]");
   require_key(in_range(p.spring_n_rad, 0.0, 20.0), kWhere, "spring_n_rad", "must be in [0, 20]");
-  // The stick's travel is configured as yaw.phi_max_rad (one key for both).
-  require_key(p.phi_max_rad > 0.0 && p.phi_max_rad <= 1.0, "yaw", "phi_max_rad", "must be in (0, 1]");
+  // The stick's travel is configured as stick_map.phi_max_rad (one key for both).
+  require_key(p.phi_max_rad > 0.0 && p.phi_max_rad <= 1.0, "stick_map", "phi_max_rad", "must be in (0, 1]");
 }
 
 void StickModel::reset(const StickState& s) {

@@ -203,10 +203,10 @@ TEST(ControlInputs, CrossFieldConfigRejectionsExitWith2NamingTheKey) {
     std::string set, needle;
   };
   const std::vector<Case> cases{
-      {"stick.phi_deadband_rad=0.3", "stick.phi_deadband_rad"},      // > phi_max_rad / 2
-      {"law.k2_1_m2=0", "law.k2_1_m2"},                              // (0, 100]
-      {"inputs.phi_input_max_rad=0.2", "inputs.phi_input_max_rad"},  // < phi_max_rad
-      {"control.rate_hz=8", "control.rate_hz"},                      // 125 ms > 0.2 s / 2
+      {"stick_map.phi_deadband_rad=0.3", "stick_map.phi_deadband_rad"},  // > phi_max_rad / 2
+      {"law.k2_1_m2=0", "law.k2_1_m2"},                                  // (0, 100]
+      {"inputs.phi_input_max_rad=0.2", "inputs.phi_input_max_rad"},      // < phi_max_rad
+      {"control.rate_hz=8", "control.rate_hz"},                          // 125 ms > 0.2 s / 2
       {"control.default_mode=auto", "control.default_mode"},
       {"control.max_rate_hz=40", "control.max_rate_hz"},    // below rate_hz = 50
       {"control.max_rate_hz=5000", "control.max_rate_hz"},  // [5, 2000]

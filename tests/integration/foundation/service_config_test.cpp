@@ -83,8 +83,8 @@ TEST(ServiceConfig, RejectedConfigsExitWithStatus2NamingTheKey) {
   EXPECT_NE(out.find("record.camera_every_n"), std::string::npos) << out;
 }
 
-// The study refuses to run when the console's stick map (haptic_console yaw.*) and
-// control's h (stick.*, limits.omega_max_rad_s) differ: the operator would aim the stick at
+// The study refuses to run when the console's stick map and control's (stick_map.* in
+// each file) differ: the operator would aim the stick at
 // one yaw rate and the vehicle would turn at another. Each of the four parameters alone.
 TEST(ServiceConfig, TrialRefusesMismatchedStickMaps) {
   const fs::path deployed = fs::path(source_dir()) / "deploy" / "config" / "haptic_console.yaml";
@@ -93,11 +93,11 @@ TEST(ServiceConfig, TrialRefusesMismatchedStickMaps) {
     double value;  // in range for haptic_console, but not control's value
   };
   for (const Case& c : {Case{"omega_max_rad_s", 0.6}, Case{"phi_max_rad", 0.3},
-                        Case{"phi_deadband_rad", 0.03}, Case{"rounding_frac", 0.25}}) {
+                        Case{"phi_deadband_rad", 0.03}, Case{"rounding", 0.25}}) {
     SCOPED_TRACE(c.key);
     YAML::Node hc = YAML::LoadFile(deployed.string());
-    ASSERT_TRUE(hc["yaw"][c.key].IsDefined());
-    hc["yaw"][c.key] = c.value;
+    ASSERT_TRUE(hc["stick_map"][c.key].IsDefined());
+    hc["stick_map"][c.key] = c.value;
     std::stringstream ss;
     ss << hc;
     const std::string path = tmp_file(std::string("cohelm_stickmap_") + c.key + ".yaml", ss.str());

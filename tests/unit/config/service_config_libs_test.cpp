@@ -66,8 +66,8 @@ TEST(ServiceConfigLibs, ControlRangesAreDeclaredOnceInDescribe) {
 
 TEST(ServiceConfigLibs, ControlRulesBetweenKeysNameTheKey) {
   const std::string e =
-      config_error([] { control::core_params(control_with({"stick.phi_deadband_rad=0.3"})); });
-  EXPECT_EQ(e.rfind("stick.phi_deadband_rad: ", 0), 0U) << e;
+      config_error([] { control::core_params(control_with({"stick_map.phi_deadband_rad=0.3"})); });
+  EXPECT_EQ(e.rfind("stick_map.phi_deadband_rad: ", 0), 0U) << e;
   const std::string f =
       config_error([] { control::core_params(control_with({"guidance.guidance_bridge_rad_s=0.2"})); });
   EXPECT_EQ(f.rfind("guidance.guidance_bridge_rad_s: ", 0), 0U) << f;
@@ -87,7 +87,7 @@ TEST(ServiceConfigLibs, ConsoleRulesBetweenKeysNameTheKey) {
       {{"operator.view_ahead_m=0.5", "operator.preview_m=0.8"}, "operator.preview_m"},
       {{"operator.arm.stiffness_n_rad=10", "operator.arm.compliant_stiffness_n_rad=20"},
        "operator.arm.compliant_stiffness_n_rad"},
-      {{"yaw.phi_deadband_rad=0.2"}, "yaw.phi_deadband_rad"},
+      {{"stick_map.phi_deadband_rad=0.2"}, "stick_map.phi_deadband_rad"},
       {{"sdl.lateral_axis=1", "sdl.longitudinal_axis=1"}, "sdl.longitudinal_axis"},
       {{"loop.rate_hz=150", "console.publish_rate_hz=100"}, "loop.rate_hz"},
   };

@@ -74,7 +74,7 @@ TEST(ControlCore, RejectsParamsThatBreakARuleBetweenFields) {
     return std::string();
   };
   p.phi_deadband_rad = 0.3;  // more than half the travel
-  EXPECT_EQ(key_of(p), "stick.phi_deadband_rad");
+  EXPECT_EQ(key_of(p), "stick_map.phi_deadband_rad");
   EXPECT_THROW(ControlCore{p}, std::invalid_argument);
   p = {};
   p.guidance_bridge_rad_s = 0.06;  // more than omega_max / 10
@@ -87,7 +87,7 @@ TEST(ControlCore, RejectsParamsThatBreakARuleBetweenFields) {
   EXPECT_EQ(key_of(p), "law.feedforward_fade_rad");
   p = {};
   p.phi_deadband_rad = kNaN;
-  EXPECT_EQ(key_of(p), "stick.phi_deadband_rad");
+  EXPECT_EQ(key_of(p), "stick_map.phi_deadband_rad");
 }
 
 TEST(ControlCore, ManualModeOutputIsTheStick) {
