@@ -45,6 +45,19 @@ static_assert(idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(Ass
               "ASSIST_PATH_STALE");
 static_assert(idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(AssistReason::kDeadman)) ==
               "ASSIST_DEADMAN");
+static_assert(idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(AssistReason::kActive)) ==
+              "ASSIST_ACTIVE");
+static_assert(idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(AssistReason::kManualMode)) ==
+              "ASSIST_MANUAL_MODE");
+static_assert(idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(AssistReason::kOperatorOff)) ==
+              "ASSIST_OPERATOR_OFF");
+static_assert(idl_name<cohelm_control_AssistReason>(static_cast<std::size_t>(AssistReason::kNoVehicle)) ==
+              "ASSIST_NO_VEHICLE");
+static_assert(idl_name<cohelm_control_Mode>(static_cast<std::size_t>(Mode::kMc)) == "MODE_MC");
+static_assert(idl_name<cohelm_input_ModeRequest>(static_cast<std::size_t>(ModeRequest::kNone)) ==
+              "MODE_REQUEST_NONE");
+static_assert(idl_name<cohelm_input_ModeRequest>(static_cast<std::size_t>(ModeRequest::kMc)) ==
+              "MODE_REQUEST_MC");
 static_assert(msgs::EnumInfo<cohelm_input_ModeRequest>::names.size() ==
               static_cast<std::size_t>(ModeRequest::kCc) + 1);
 static_assert(idl_name<cohelm_input_ModeRequest>(static_cast<std::size_t>(ModeRequest::kCc)) ==

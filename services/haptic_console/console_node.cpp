@@ -122,10 +122,23 @@ using ImageMsg = cohelm_camera_CameraImage;
 using PathMsg = cohelm_perception_PathObservation;
 using VehicleMsg = cohelm_vehicle_VehicleState;
 
-static_assert(static_cast<int>(ModeRequest::kCc) == cohelm_input_MODE_REQUEST_CC);
+// The console's mirrors of the IDL enums (devices/device.hpp, core/sim_operator.hpp) are
+// cast to and from the wire: every enumerator is pinned here, and the counts match.
+static_assert(static_cast<int>(ModeRequest::kNone) == cohelm_input_MODE_REQUEST_NONE);
 static_assert(static_cast<int>(ModeRequest::kMc) == cohelm_input_MODE_REQUEST_MC);
+static_assert(static_cast<int>(ModeRequest::kCc) == cohelm_input_MODE_REQUEST_CC);
+static_assert(msgs::EnumInfo<cohelm_input_ModeRequest>::names.size() == 3);
+static_assert(static_cast<int>(ControlMode::kManual) == cohelm_control_MODE_MC);
 static_assert(static_cast<int>(ControlMode::kCooperative) == cohelm_control_MODE_CC);
+static_assert(msgs::EnumInfo<cohelm_control_Mode>::names.size() == 2);
+static_assert(static_cast<int>(AssistReason::kActive) == cohelm_control_ASSIST_ACTIVE);
+static_assert(static_cast<int>(AssistReason::kManualMode) == cohelm_control_ASSIST_MANUAL_MODE);
+static_assert(static_cast<int>(AssistReason::kPathInvalid) == cohelm_control_ASSIST_PATH_INVALID);
+static_assert(static_cast<int>(AssistReason::kPathStale) == cohelm_control_ASSIST_PATH_STALE);
+static_assert(static_cast<int>(AssistReason::kOperatorOff) == cohelm_control_ASSIST_OPERATOR_OFF);
+static_assert(static_cast<int>(AssistReason::kDeadman) == cohelm_control_ASSIST_DEADMAN);
 static_assert(static_cast<int>(AssistReason::kNoVehicle) == cohelm_control_ASSIST_NO_VEHICLE);
+static_assert(msgs::EnumInfo<cohelm_control_AssistReason>::names.size() == 7);
 
 template <class E>
 std::string_view enum_name(E v, std::size_t prefix) {
