@@ -134,7 +134,9 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
         metrics.add_status(t, s.assist_active);
       });
       event_r.take_each([&](const cohelm_mission_TrialEvent& e, const dds_sample_info_t&) {
-        if (e.kind != cohelm_mission_EVENT_TARGET_SEEN) return;
+        // Only this trial's judgements: one the console made for its default participant before
+        // the TRIAL_START (or for an earlier trial) carries another trial_index.
+        if (e.kind != cohelm_mission_EVENT_TARGET_SEEN || e.trial_index != index) return;
         ++out.targets_recognised;
         if (std::string(e.detail).find("correct=1") != std::string::npos) ++out.targets_correct;
       });
