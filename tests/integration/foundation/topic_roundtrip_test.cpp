@@ -69,7 +69,8 @@ nlohmann::ordered_json sample_for(std::string_view type_name) {
 TEST(TopicTool, EveryTypeArrivesFieldForField) {
   std::size_t n = 0;
   const dds::topics::Info* all = dds::topics::all(n);
-  ASSERT_EQ(n, 12u);  // DESIGN.md section 3, plus camera/feedback (the tether issue), camera/status (issue 11)
+  ASSERT_EQ(n,
+            12u);  // DESIGN.md section 3, plus camera/feedback (the tether issue), camera/status (issue 11)
   for (std::size_t i = 0; i < n; ++i) {
     const std::string topic(all[i].name);
     SCOPED_TRACE(topic);

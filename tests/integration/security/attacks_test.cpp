@@ -146,8 +146,9 @@ TEST(SecurityAttacks, CommanderWhoseCertificateExpiresHandsOverToTheFailsafe) {
   // shown; the lasting one must begin at the certificate's end, not before.
   auto stamp_s = [](const State& s) { return static_cast<double>(s.stamp_ns) * 1e-9; };
   Received<State> first{};
-  ASSERT_TRUE(state.wait_for([&](const State& s) { return s.failsafe && stamp_s(s) >= end - 0.05; },
-                             kValidForS + 10.0, &first, on.recv_s))
+  ASSERT_TRUE(state.wait_for(
+      [&](const State& s) { return s.failsafe && stamp_s(s) >= static_cast<double>(end) - 0.05; },
+      kValidForS + 10.0, &first, on.recv_s))
       << "no failsafe after the certificate ended";
   EXPECT_TRUE(cmd->running()) << "the commander itself keeps trying; nothing it sends arrives";
   sleep_s(4.0);
