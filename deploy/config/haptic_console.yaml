@@ -136,6 +136,7 @@ hud:
   battery_alarm_v: 14  # [0, 60] V; battery below this is an alarm and a banner; at most hud.battery_warn_v
   video_min_hz: 10  # [0, 60] Hz; video received slower than this is shown as a warning
   video_latency_warn_s: 0.3  # [0.01, 10] s; video latency (capture stamp to receipt) above this is shown as a warning
+  path_min_hz: 8  # [0, 60] Hz; valid path observations slower than this: the HUD says the rate is degraded and why
 dds:
   command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it
   command_lease_s: 0.5  # [0.05, 30] s; liveliness lease of the command profile: a killed writer is declared not alive after it

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <ctime>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -416,6 +417,13 @@ class ConsoleNode {
         model_.e3_rad = m.e3_rad;
         model_.rho_1_m = m.rho_1_m;
         hud_seen(model_.hud, HudTopic::kPath, now_s);
+        // HUD: the valid observation rate, and why the newest invalid one was invalid
+        if (m.valid) {
+          path_meter_.add(now_s, std::numeric_limits<double>::quiet_NaN());
+        } else {
+          path_reject_ = model_.path_status;
+          path_reject_s_ = now_s;
+        }
       });
     }
     if (vehicle_r_) {
@@ -570,6 +578,8 @@ class ConsoleNode {
       model_.hud.input_armed = o.dev.armed;
       model_.hud.assist_off_held = o.dev.assist_off;
       model_.hud.video = video_meter_.stats(now_s);
+      model_.hud.path_valid = path_meter_.stats(now_s);
+      model_.hud.path_reject = now_s - path_reject_s_ <= 2.0 ? path_reject_ : std::string();
       if (recorder_watch_ && now_s >= next_recorder_check_s_) {
         next_recorder_check_s_ = now_s + 0.5;
         model_.hud.recording = recorder_watch_->present() ? HudRecording::kOn : HudRecording::kOff;
@@ -731,6 +741,9 @@ class ConsoleNode {
   DisplayModel model_;
   CameraFrame frame_;
   VideoMeter video_meter_;
+  VideoMeter path_meter_{2.0};  // valid vision/path observations over 2 s
+  std::string path_reject_;     // status of the newest invalid observation ...
+  double path_reject_s_{-1e9};  // ... and when it came
   std::optional<PeerWatch> recorder_watch_;
   double next_recorder_check_s_{0.0};
   bool display_failed_logged_{false};

@@ -200,7 +200,7 @@ void draw_hud(const HudView& v, cv::Mat& img) {
   const HudLayout l = hud_layout(img.cols, img.rows);
   draw_heading_tape(v, l, img);
   draw_lines(img, l.left, l.k, {&v.depth, &v.battery, &v.armed, &v.flight_mode});
-  std::vector<const HudItem*> right{&v.video, &v.recording};
+  std::vector<const HudItem*> right{&v.video, &v.recording, &v.path};
   for (const HudItem& it : v.links) right.push_back(&it);
   draw_lines(img, l.right, l.k, right);
   if (v.recording.text == "REC") {
@@ -241,7 +241,7 @@ HudLayout hud_layout(int view_w, int view_h) {
   l.banner = {0, l.heading.height + s(22), view_w, s(40)};
   const int top = l.banner.y + l.banner.height + s(6);
   l.left = {s(6), top, s(190), s(4 * 20 + 4)};
-  l.right = {view_w - s(236), top, s(230), s(7 * 20 + 4)};
+  l.right = {view_w - s(236), top, s(230), s(8 * 20 + 4)};
   l.yaw = {s(30), view_h - s(34), view_w - s(60), s(28)};
   l.assistance = {s(30), l.yaw.y - s(26), view_w - s(60), s(24)};
   l.yaw_x0 = l.yaw.x + s(24);

@@ -217,6 +217,8 @@ void describe(config::Binder& b, Config& c) {
         "video received slower than this is shown as a warning");
   b.num("hud.video_latency_warn_s", hp.video_latency_warn_s, 0.01, 10.0, "s",
         "video latency (capture stamp to receipt) above this is shown as a warning");
+  b.num("hud.path_min_hz", hp.path_min_hz, 0.0, 60.0, "Hz",
+        "valid path observations slower than this: the HUD says the rate is degraded and why");
 
   dds::describe(b, c.qos);
   dds::topics::describe(b, c.topics);

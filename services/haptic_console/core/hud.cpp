@@ -24,6 +24,7 @@ void validate(const HudParams& p) {
   require(in_range(p.battery_alarm_v, 0.0, p.battery_warn_v), w, "battery_alarm_v in [0, battery_warn_v]");
   require(in_range(p.video_min_hz, 0.0, 60.0), w, "video_min_hz in [0, 60]");
   require(in_range(p.video_latency_warn_s, 0.01, 10.0), w, "video_latency_warn_s in [0.01, 10]");
+  require(in_range(p.path_min_hz, 0.0, 60.0), w, "path_min_hz in [0, 60]");
 }
 
 double compass_heading_deg(double yaw_rad) {
@@ -190,6 +191,23 @@ HudView build_hud(const HudInputs& in, const HudParams& p) {
     const bool slow = in.video.rate_hz < p.video_min_hz;
     const bool late = in.video.latency_ok && in.video.latency_s > p.video_latency_warn_s;
     v.video = {t, slow || late ? HudLevel::kWarn : HudLevel::kOk};
+  }
+  // ---- the valid path observation rate: degraded, and why (the video does not arrive fast
+  // enough: the link or the camera; or vision rejects the frames it gets)
+  {
+    const double hz = in.path_valid.any ? in.path_valid.rate_hz : 0.0;
+    if (hz >= p.path_min_hz) {
+      v.path = {fmt::format("PATH {:.1f} Hz", hz), HudLevel::kOk};
+    } else {
+      std::string why;
+      if (!video_fresh || in.video.rate_hz < p.video_min_hz)
+        why = "video slow (link/camera)";
+      else if (!in.path_reject.empty())
+        why = "vision: " + in.path_reject;
+      else
+        why = "vision slow";
+      v.path = {fmt::format("PATH {:.1f} Hz: {}", hz, why), HudLevel::kWarn};
+    }
   }
 
   switch (in.recording) {

@@ -38,6 +38,9 @@ struct HudParams {
   double video_min_hz{10.0};
   /// Video latency above this is a warning; default 0.3, range [0.01, 10], s.
   double video_latency_warn_s{0.3};
+  /// Valid path observations slower than this: the line says the rate is degraded and why;
+  /// default 8, range [0, 60], Hz (control's assistance wants about 10 a second).
+  double path_min_hz{8.0};
 };
 
 /// Throws std::invalid_argument naming the rule.
@@ -90,6 +93,10 @@ struct HudInputs {
   std::optional<HudVehicle> vehicle;
   std::optional<HudStatus> status;
   HudVideo video;
+  /// Valid vision/path observations (a VideoMeter fed one sample per valid observation).
+  HudVideo path_valid;
+  /// Why vision's newest invalid observation was invalid (its status), empty when none was.
+  std::string path_reject;
   /// Receipt time of each topic's newest sample (monotonic, s); nullopt: none yet.
   std::array<std::optional<double>, static_cast<std::size_t>(HudTopic::kCount)> received{};
   HudRecording recording{HudRecording::kUnknown};
@@ -131,6 +138,7 @@ struct HudView {
   HudItem flight_mode;  ///< the autopilot's mode and cohelm's control mode
   HudItem assistance;
   HudItem video;
+  HudItem path;  ///< the valid path observation rate; degraded: why (video or vision)
   HudItem recording;
   std::vector<HudItem> links;  ///< one per HudTopic, in order
   HudYawScale yaw;

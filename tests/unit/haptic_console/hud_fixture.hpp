@@ -19,6 +19,7 @@ inline HudInputs healthy_hud() {
   in.vehicle = v;
   in.status = HudStatus{99.99, ControlMode::kCooperative, true, AssistReason::kActive, 1.0};
   in.video = {true, 99.97, 30.0, 0.08, true};
+  in.path_valid = {true, 99.97, 25.0, 0.0, false};
   for (auto& r : in.received) r = 99.98;
   in.recording = HudRecording::kOn;
   in.phi_d_rad = -0.175;

@@ -47,6 +47,39 @@ TEST(Hud, NormalStateHasNoBannerAndReadsEveryField) {
   EXPECT_FALSE(v.yaw.on_target);
 }
 
+TEST(Hud, APathObservationRateBelowTheMinimumSaysWhy) {
+  HudInputs in = normal();
+  HudView v = build_hud(in, HudParams{});
+  EXPECT_EQ(v.path.text, "PATH 25.0 Hz");
+  EXPECT_EQ(v.path.level, HudLevel::kOk);
+  // the link delivers too few frames (the tether's video budget at its floor)
+  in.video.rate_hz = 6.0;
+  in.path_valid.rate_hz = 5.0;
+  v = build_hud(in, HudParams{});
+  EXPECT_EQ(v.path.text, "PATH 5.0 Hz: video slow (link/camera)");
+  EXPECT_EQ(v.path.level, HudLevel::kWarn);
+  // frames arrive, vision rejects them
+  in.video.rate_hz = 30.0;
+  in.path_valid.rate_hz = 2.0;
+  in.path_reject = "LOW_CONFIDENCE";
+  v = build_hud(in, HudParams{});
+  EXPECT_EQ(v.path.text, "PATH 2.0 Hz: vision: LOW_CONFIDENCE");
+  EXPECT_EQ(v.path.level, HudLevel::kWarn);
+  // frames arrive, every one is valid, but too few: vision cannot keep up
+  in.path_reject.clear();
+  v = build_hud(in, HudParams{});
+  EXPECT_EQ(v.path.text, "PATH 2.0 Hz: vision slow");
+  // no valid observation at all, no video
+  in.path_valid = {};
+  in.video = {};
+  v = build_hud(in, HudParams{});
+  EXPECT_EQ(v.path.text, "PATH 0.0 Hz: video slow (link/camera)");
+  // the threshold is the parameter
+  HudParams p;
+  p.path_min_hz = 0.0;
+  EXPECT_EQ(build_hud(in, p).path.level, HudLevel::kOk);
+}
+
 TEST(Hud, CompassHeadingIsClockwiseFromMapUp) {
   EXPECT_NEAR(compass_heading_deg(M_PI / 2), 0.0, 1e-9);  // map +y: north
   EXPECT_NEAR(compass_heading_deg(M_PI), 270.0, 1e-9);    // map -x: west

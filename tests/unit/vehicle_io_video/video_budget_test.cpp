@@ -150,7 +150,9 @@ TEST(VideoBudget, NothingArrivingBacksOffToTheFloorQuickly) {
   // the best level that fits the floor (the cheapest ones are below it)
   const std::size_t lvl = r.budget.level();
   EXPECT_LE(r.budget.estimate_kbit_s(lvl), p.min_kbit_s);
-  if (lvl > 0) EXPECT_GT(r.budget.estimate_kbit_s(lvl - 1), p.min_kbit_s);
+  if (lvl > 0) {
+    EXPECT_GT(r.budget.estimate_kbit_s(lvl - 1), p.min_kbit_s);
+  }
 }
 
 TEST(VideoBudget, ACutLinkIsNoCongestion) {
