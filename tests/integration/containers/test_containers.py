@@ -66,10 +66,12 @@ def podman(*args, timeout=60):
 
 
 def image() -> str:
-    rc, out = sh([TOOL, "image"], timeout=3500, env=env(), cwd=ROOT)
-    if rc != 0:
-        raise AssertionError(f"tools/containers.sh image failed:\n{out[-3000:]}")
-    return out.strip().splitlines()[-1]
+    # The tag is the last line of stdout; the build's log goes to stderr (a fresh build logs
+    # "containers: image built in N s" after it, so the two must not be mixed).
+    p = subprocess.run([TOOL, "image"], capture_output=True, text=True, timeout=3500, env=env(), cwd=ROOT)
+    if p.returncode != 0:
+        raise AssertionError(f"tools/containers.sh image failed:\n{(p.stdout + p.stderr)[-3000:]}")
+    return p.stdout.strip().splitlines()[-1]
 
 
 def leftovers(project: str) -> str:

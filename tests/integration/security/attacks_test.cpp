@@ -45,7 +45,7 @@ TEST(SecurityAttacks, OnlyTheControlIdentityMovesTheVehicle) {
   dds::Participant pp = observer();
   Collector<State> state(pp, dds::topics::kVehicleState);
   Collector<Truth> truth(pp, dds::topics::kSimTruth);
-  auto vio = start_vehicle_io({"--security", m.good});
+  auto vio = start_vehicle_io({"--security", m.good, "--set", "sim.velocity_sensor.kind=ideal"});
   ASSERT_TRUE(vio->wait_for("secured as vehicle_io", std::chrono::seconds(1)));
   ASSERT_TRUE(state.wait_for([](const State&) { return true; }, 15.0)) << "the secured observer sees nothing";
 
@@ -134,7 +134,7 @@ TEST(SecurityAttacks, CommanderWhoseCertificateExpiresHandsOverToTheFailsafe) {
   dds::Participant pp = observer();
   Collector<State> state(pp, dds::topics::kVehicleState);
   Collector<Truth> truth(pp, dds::topics::kSimTruth);
-  auto vio = start_vehicle_io({"--security", m.good});
+  auto vio = start_vehicle_io({"--security", m.good, "--set", "sim.velocity_sensor.kind=ideal"});
   auto cmd = commander("expiring", as_role(dir, "control"));
   Received<State> on{};
   ASSERT_TRUE(state.wait_for([](const State& s) { return !s.failsafe && s.commands_applied > 0; },

@@ -16,6 +16,10 @@ using cohelm::testing::Process;
 
 namespace {
 
+// The failsafe's own behaviour (zero setpoints: the onboard controller brakes to rest) with
+// the true velocity; with the default `none` sensor the estimate's accelerometer bias leaves
+// ~0.2 N and ~1 cm/s of creep in failsafe (issue 15's follow-up, in the issue note).
+const std::vector<std::string> kIdealSensor{"--set", "sim.velocity_sensor.kind=ideal"};
 constexpr double kTimeoutS = 0.25;     // command.timeout_s default
 constexpr double kRampS = 1.0;         // command.ramp_time_s default
 constexpr double kStateCycleS = 0.02;  // rates.state_hz default 50
@@ -45,7 +49,7 @@ TEST(VehicleIoFailsafe, SigkilledWriterStopsTheVehicleAndFreshCommandsResumeRamp
   Collector<Truth> truth(pp, dds::topics::kSimTruth);
   Collector<State> state(pp, dds::topics::kVehicleState);
   Collector<Command> seen(pp, dds::topics::kControlCommand);
-  auto vio = start_vehicle_io();
+  auto vio = start_vehicle_io(kIdealSensor);
   auto pub = command_pub("pub1");
   ASSERT_TRUE(state.wait_for([](const State& s) { return !s.failsafe; }, 15.0))
       << "commands never took effect";
@@ -124,7 +128,7 @@ TEST(VehicleIoFailsafe, SigkilledWriterStopsTheVehicleAndFreshCommandsResumeRamp
 TEST(VehicleIoFailsafe, SilentButAliveWriterTimesOutWithoutBeingLost) {
   dds::Participant pp(dds::resolve_domain(std::nullopt));
   Collector<State> state(pp, dds::topics::kVehicleState);
-  auto vio = start_vehicle_io();
+  auto vio = start_vehicle_io(kIdealSensor);
   // 100 samples (2 s), then the writer stays alive for 20 s without writing.
   auto pub = command_pub("pub", {"--count", "100", "--linger", "20"});
   Received<State> on{};
