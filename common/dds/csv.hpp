@@ -4,6 +4,9 @@
 // replayed. Strings are quoted when needed (RFC 4180).
 #pragma once
 
+#include <dds/ddsc/dds_opcodes.h>
+
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <string>
@@ -111,6 +114,35 @@ std::vector<std::string> row(const T& v) {
   std::vector<std::string> cells;
   detail::cells_of(v, cells);
   return cells;
+}
+
+/// True for an @appendable T (its serialized form is delimited: idlc's ops start with
+/// DDS_OP_DLC): newer versions of the type may add fields at its end.
+template <class T>
+bool appendable() {
+  return msgs::Reflect<T>::descriptor()->m_ops[0] == DDS_OP_DLC;
+}
+
+/// How many of header<T>()'s columns a recorded header (recv_ns column excluded) holds:
+/// all of them when it is header<T>(); for an @appendable T also a shorter prefix of it (a
+/// recording made before fields were appended: pad_row gives those their defaults); 0 when
+/// it fits neither (other or reordered columns, or more columns than T has).
+template <class T>
+std::size_t columns_recorded(const std::vector<std::string>& recorded) {
+  const std::vector<std::string> expect = header<T>();
+  if (recorded.empty() || recorded.size() > expect.size()) return 0;
+  if (recorded.size() < expect.size() && !appendable<T>()) return 0;
+  return std::equal(recorded.begin(), recorded.end(), expect.begin()) ? recorded.size() : 0;
+}
+
+/// Appends the default cells of T's columns from `present` on to a row holding `first`
+/// leading cells and the first `present` columns of T (columns_recorded).
+template <class T>
+void pad_row(std::vector<std::string>& cells, std::size_t first, std::size_t present) {
+  if (cells.size() != first + present) return;  // parse_row names what is missing
+  T zero{};
+  const std::vector<std::string> defaults = row(zero);
+  cells.insert(cells.end(), defaults.begin() + static_cast<std::ptrdiff_t>(present), defaults.end());
 }
 
 /// Fills v from cells[first ..] in header() order. Throws JsonError naming the column.

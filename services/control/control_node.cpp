@@ -335,6 +335,12 @@ class ControlNode {
     g.blend = o.guidance.blend;
     g.frame_stamp_ns = cmd.frame_stamp_ns;
     g.frame_seq = cmd.frame_seq;
+    // The h behind phi_d, for the console's cross-check (common/stickmap/stick_map_check.hpp).
+    g.stick_map_set = true;
+    g.stick_omega_max_rad_s = cfg_.stick_map.omega_max_rad_s;
+    g.stick_phi_max_rad = cfg_.stick_map.phi_max_rad;
+    g.stick_phi_deadband_rad = cfg_.stick_map.phi_deadband_rad;
+    g.stick_rounding = cfg_.stick_map.rounding;
 
     const StatusOut& s = o.status;
     cohelm_control_ControlStatus st{};

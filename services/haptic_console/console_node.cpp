@@ -28,6 +28,7 @@
 #include "common/stickmap/guidance_range.hpp"
 #include "services/haptic_console/core/population.hpp"
 #include "services/haptic_console/core/rng.hpp"
+#include "services/haptic_console/guidance_gate.hpp"
 #include "services/haptic_console/hud_feed.hpp"
 #include "services/haptic_console/peer_watch.hpp"
 
@@ -373,7 +374,14 @@ class ConsoleNode {
       const std::string_view bad =
           stickmap::guidance_out_of_range(m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.blend);
       if (!bad.empty()) return drop(Fault::kGuidance, "out-of-range " + std::string(bad), now_s);
-      inbox_.guidance = GuidanceSample{t, m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.active, m.blend};
+      // No pull from a stick map other than the console's (guidance_gate.hpp).
+      const bool accepted = guidance_gate_.admit(m, t, ctx_.log());
+      model_.hud.guidance_refused = guidance_gate_.refused();
+      if (accepted) {
+        inbox_.guidance = GuidanceSample{t, m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.active, m.blend};
+      } else {
+        inbox_.guidance.reset();
+      }
       hud_seen(model_.hud, HudTopic::kGuidance, t);
     });
     status_r_.take_each([&](const StatusMsg& m, const dds_sample_info_t&) {
@@ -491,12 +499,13 @@ class ConsoleNode {
            now_s);
     }
     const std::string detail = text_of(m.detail);
-    if (const auto seeds = parse_trial_detail(detail)) {
+    if (const auto seeds = trial_seeds(m.seeds_set, m.population_seed, m.trial_seed, detail)) {
       t.population_seed = seeds->population_seed;
       t.trial_seed = seeds->trial_seed;
     } else {
       drop(Fault::kEvent,
-           "TRIAL_START detail '" + detail + "' lacks population_seed=S trial_seed=T: keeping the seeds",
+           "TRIAL_START has no seeds (seeds_set false, detail '" + detail +
+               "' lacks population_seed=S trial_seed=T): keeping the seeds",
            now_s);
     }
     trial_ = t;
@@ -621,6 +630,9 @@ class ConsoleNode {
       ev.trial_index = t.trial_index;
       ev.participant = t.participant;
       set_text(ev.mode, t.mode);
+      ev.seeds_set = true;  // the judging participant's seeds
+      ev.population_seed = t.population_seed;
+      ev.trial_seed = t.trial_seed;
       ev.value = static_cast<std::int32_t>(e.target);
       char detail[64];
       std::snprintf(detail, sizeof detail, "judged=%d correct=%d", e.judged_slits, e.correct ? 1 : 0);
@@ -749,6 +761,7 @@ class ConsoleNode {
   bool display_failed_logged_{false};
 
   runtime::BurstLimiter<Fault> faults_{cfg_.fault_log_quiet_s};
+  GuidanceGate guidance_gate_{cfg_.stick_map, cfg_.fault_log_quiet_s};
   std::uint64_t dropped_{0};
   std::uint32_t seq_{0};
   std::uint64_t last_cycle_{0};

@@ -246,14 +246,12 @@ void validate(const Config& c) {
     OperatorWorld w;
     w.path = geometry::Path({}, {{1.0, 0.0}});
     const SimOperator op(c.op, w, check.yaw_map(), check.speed_map());
+    validate(c.disp.hud_params);
   } catch (const config::KeyError& e) {
     throw config::ConfigError(e.key() + ": " + e.rule());
   }
   if (c.sdl.lateral_axis == c.sdl.longitudinal_axis) {
     throw config::ConfigError("sdl.longitudinal_axis: must differ from sdl.lateral_axis");
-  }
-  if (c.disp.hud_params.battery_alarm_v > c.disp.hud_params.battery_warn_v) {
-    throw config::ConfigError("hud.battery_alarm_v: must be at most hud.battery_warn_v");
   }
   if (c.loop.rate_hz < 2.0 * c.publish_rate_hz) {
     throw config::ConfigError("loop.rate_hz: must be at least twice console.publish_rate_hz");

@@ -492,7 +492,11 @@ class Stream final : public StreamBase {
     std::vector<std::string> header;
     dds::csv::split(line, header);
     const std::vector<std::string> expect = dds::csv::header<T>();
-    if (header.size() != expect.size() + 1 || !std::equal(expect.begin(), expect.end(), header.begin() + 1))
+    // A recording from before fields were appended to an @appendable type replays with
+    // those fields at their defaults, as a DDS reader of the newer type would see it.
+    const std::size_t present =
+        header.size() < 2 ? 0 : dds::csv::columns_recorded<T>({header.begin() + 1, header.end()});
+    if (present == 0)
       throw std::runtime_error(csv_path.string() + ": columns do not match " +
                                std::string(msgs::Reflect<T>::type_name));
     std::size_t data_col = 0;
@@ -513,6 +517,7 @@ class Stream final : public StreamBase {
       }
       Sample s;
       s.recv_ns = std::stoll(cells[0]);
+      dds::csv::pad_row<T>(cells, 1, present);
       dds::csv::parse_row(cells, 1, s.value.get());
       if constexpr (std::is_same_v<T, Cam>) {
         if (frame.empty()) continue;  // this frame's bytes were not kept

@@ -1,5 +1,5 @@
 // Trials over DDS against the running services: the runner announces each trial on
-// trial/event (TRIAL_START: participant, mode, seeds), vehicle_io puts the vehicle at the
+// trial/event (TRIAL_START: participant, mode, seeds in typed fields), vehicle_io puts the vehicle at the
 // start, the console takes the participant and the mode, and the runner measures from
 // sim/truth, vision/path and control/status until the goal or the time limit.
 #include <cstdio>
@@ -86,6 +86,10 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
     ev.participant = o.participant;
     set_text(ev.mode, mode_s);
     ev.value = static_cast<int32_t>(index);
+    ev.seeds_set = true;
+    ev.population_seed = seed;
+    ev.trial_seed = out.trial.seed;
+    // The same seeds as text for consoles from before the typed fields (they parse it).
     set_text(ev.detail,
              "population_seed=" + std::to_string(seed) + " trial_seed=" + std::to_string(out.trial.seed));
     event_w.write(ev);
@@ -160,6 +164,9 @@ int run_live(runtime::Context& ctx, const Config& cfg, const Options& o) {
     end.trial_index = index;
     end.participant = o.participant;
     set_text(end.mode, mode_s);
+    end.seeds_set = true;
+    end.population_seed = seed;
+    end.trial_seed = out.trial.seed;
     set_text(end.detail, goal ? "goal reached" : (ctx.stopping() ? "stopped" : "time limit"));
     event_w.write(end);
     const auto& m = out.metrics;

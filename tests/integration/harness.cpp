@@ -87,6 +87,14 @@ void Process::reader_loop() {
   cv_.notify_all();
 }
 
+int Process::count(const std::string& pattern) {
+  const std::regex re(pattern);
+  int n = 0;
+  for (const std::string& l : lines())
+    if (std::regex_search(l, re)) ++n;
+  return n;
+}
+
 bool Process::wait_for(const std::string& pattern, std::chrono::milliseconds timeout) {
   const std::regex re(pattern);
   std::unique_lock<std::mutex> lk(m_);

@@ -50,6 +50,8 @@ class Process {
   /// Everything printed so far. Thread-safe.
   std::string output();
   std::vector<std::string> lines();
+  /// How many lines printed so far match `pattern`. Thread-safe.
+  int count(const std::string& pattern);
 
  private:
   void reader_loop();

@@ -14,5 +14,6 @@ cohelm_library(haptic_console_core
     hud.cpp
     buttons.cpp
     trial_setup.cpp
+    guidance_map.cpp
   PUBLIC_LIBS cohelm_geometry cohelm_stickmap
   PRIVATE_LIBS fmt::fmt)

@@ -18,13 +18,10 @@ double age(const HudInputs& in, double received_s) { return in.t_s - received_s;
 }  // namespace
 
 void validate(const HudParams& p) {
-  const char* w = "hud";
-  require(in_range(p.stale_s, 0.05, 10.0), w, "stale_s in [0.05, 10]");
-  require(in_range(p.battery_warn_v, 0.0, 60.0), w, "battery_warn_v in [0, 60]");
-  require(in_range(p.battery_alarm_v, 0.0, p.battery_warn_v), w, "battery_alarm_v in [0, battery_warn_v]");
-  require(in_range(p.video_min_hz, 0.0, 60.0), w, "video_min_hz in [0, 60]");
-  require(in_range(p.video_latency_warn_s, 0.01, 10.0), w, "video_latency_warn_s in [0.01, 10]");
-  require(in_range(p.path_min_hz, 0.0, 60.0), w, "path_min_hz in [0, 60]");
+  // Each field's own range is the config's (haptic_console_config.cpp, display.* and hud.*
+  // keys); only the rule between two fields is checked here.
+  require_key(!(p.battery_alarm_v > p.battery_warn_v), "hud", "battery_alarm_v",
+              "must be at most hud.battery_warn_v");
 }
 
 double compass_heading_deg(double yaw_rad) {
@@ -131,6 +128,7 @@ HudView build_hud(const HudInputs& in, const HudParams& p) {
   const HudStatus* st = in.status ? &*in.status : nullptr;
   const bool st_fresh = st != nullptr && age(in, st->received_s) <= p.stale_s;
   if (!st_fresh) warn(st == nullptr ? "NO CONTROL STATUS" : "CONTROL STATUS STALE", HudLevel::kWarn);
+  if (!in.guidance_refused.empty()) warn("GUIDANCE REFUSED: " + in.guidance_refused, HudLevel::kWarn);
   if (!v.warnings.empty()) {
     v.banner = true;
     v.banner_item = v.warnings.front();
@@ -162,8 +160,10 @@ HudView build_hud(const HudInputs& in, const HudParams& p) {
   if (veh != nullptr) mode += "  " + ardusub_mode_name(veh->vehicle_mode);
   v.flight_mode = {mode, st_fresh ? HudLevel::kInfo : HudLevel::kWarn};
 
-  // ---- assistance
-  if (st == nullptr) {
+  // ---- assistance (refused guidance: whatever control says, the stick is not guided)
+  if (!in.guidance_refused.empty()) {
+    v.assistance = {"ASSIST OFF: " + in.guidance_refused, HudLevel::kWarn};
+  } else if (st == nullptr) {
     v.assistance = {"ASSIST: no control status", HudLevel::kAlarm};
   } else if (!st_fresh) {
     v.assistance = {fmt::format("ASSIST: status stale {:.1f} s", age(in, st->received_s)), HudLevel::kAlarm};

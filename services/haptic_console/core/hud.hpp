@@ -43,7 +43,9 @@ struct HudParams {
   double path_min_hz{8.0};
 };
 
-/// Throws std::invalid_argument naming the rule.
+/// The rule between fields: battery_alarm_v <= battery_warn_v; throws config::KeyError
+/// ("hud.battery_alarm_v", a std::invalid_argument) otherwise. Each field's own range (above)
+/// is checked where the config binds it (haptic_console_config.cpp), not again here.
 void validate(const HudParams& p);
 
 /// vehicle/state as the HUD uses it.
@@ -109,6 +111,9 @@ struct HudInputs {
   bool device_ok{true};
   bool input_armed{true};  ///< the console's input is live (SDL: after its arm button)
   bool assist_off_held{false};
+  /// Why the console refuses control's guidance (core/guidance_map.hpp: "stick map differs
+  /// from control's: ..."); empty when it uses it. Shown as assistance off with the reason.
+  std::string guidance_refused;
 };
 
 struct HudItem {

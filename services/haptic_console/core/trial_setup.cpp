@@ -34,6 +34,12 @@ std::optional<TrialSeeds> parse_trial_detail(std::string_view detail) {
   return TrialSeeds{*pop, *trial};
 }
 
+std::optional<TrialSeeds> trial_seeds(bool seeds_set, std::uint64_t population_seed, std::uint64_t trial_seed,
+                                      std::string_view detail) {
+  if (seeds_set) return TrialSeeds{population_seed, trial_seed};
+  return parse_trial_detail(detail);
+}
+
 std::uint64_t operator_noise_seed(std::uint64_t trial_seed) {
   return seeds::mix_seed(trial_seed, seeds::kOperatorNoiseStream);
 }

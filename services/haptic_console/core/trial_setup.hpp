@@ -22,6 +22,12 @@ struct TrialSeeds {
 };
 std::optional<TrialSeeds> parse_trial_detail(std::string_view detail);
 
+/// The seeds of a TRIAL_START (idl/mission.idl TrialEvent): its typed fields when seeds_set
+/// (the trial runner since issue 16), else parse_trial_detail(detail), as events recorded
+/// or published before those fields carried them; nullopt when neither has both seeds.
+std::optional<TrialSeeds> trial_seeds(bool seeds_set, std::uint64_t population_seed, std::uint64_t trial_seed,
+                                      std::string_view detail);
+
 /// The simulated participant's noise seed for a trial seed: mix_seed(T,
 /// kOperatorNoiseStream) (common/seeds/seeds.hpp), as the trial service's lockstep runner
 /// derives it, so a live trial gives its participant the noise a lockstep run of the same

@@ -1,5 +1,5 @@
 # The control node over real DDS: the control binary started by the harness, the test
-# process as scripted publisher and subscriber. Domains 20-24 belong to these tests.
+# process as scripted publisher and subscriber. Domains 20-25 belong to these tests.
 add_library(control_it_bus STATIC control_bus.cpp)
 cohelm_warnings(control_it_bus)
 target_include_directories(control_it_bus PUBLIC ${PROJECT_SOURCE_DIR})
@@ -14,3 +14,6 @@ add_dependencies(it_control_assist control)
 add_dependencies(it_control_inputs control)
 cohelm_test(it_control_latency SOURCES latency_test.cpp LIBS control_it_bus DOMAIN 23 TIMEOUT 180)
 add_dependencies(it_control_latency control)
+# The stick-map cross-check with the real control and haptic_console processes (issue 16).
+cohelm_test(it_control_stick_map SOURCES stick_map_test.cpp LIBS control_it_bus DOMAIN 25 TIMEOUT 240)
+add_dependencies(it_control_stick_map control haptic_console)

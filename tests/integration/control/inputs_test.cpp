@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <regex>
 
 #include "common/dds/topics.hpp"
 #include "tests/integration/control/control_bus.hpp"
@@ -21,14 +20,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A bad sample must sit in the node's keep-last-1 reader for longer than one 20 ms
 // cycle before a good one replaces it, or the node never sees it.
 constexpr auto kHold = std::chrono::milliseconds(45);
-
-int count_lines(Process& p, const std::string& pattern) {
-  const std::regex re(pattern);
-  int n = 0;
-  for (const std::string& l : p.lines())
-    if (std::regex_search(l, re)) ++n;
-  return n;
-}
 
 bool same_command(const CommandMsg& a, const CommandMsg& b) {
   return a.v_xi_m_s == b.v_xi_m_s && a.v_eta_m_s == b.v_eta_m_s && a.omega_rad_s == b.omega_rad_s &&
@@ -82,11 +73,11 @@ TEST(ControlInputs, BadOperatorSamplesAreDroppedCountedLoggedOncePerBurstAndChan
   for (const auto& c : during)
     ASSERT_TRUE(same_command(c.msg, baseline)) << "a dropped sample changed the command";
   for (const auto& s : bus.statuses_since(t0)) ASSERT_EQ(s.msg.reason, cohelm_control_ASSIST_MANUAL_MODE);
-  EXPECT_EQ(count_lines(*control, "operator/input: dropping samples with non-finite phi_y_rad"), 1);
-  EXPECT_EQ(count_lines(*control, "operator/input: dropping samples with out-of-range stick_x"), 1);
-  EXPECT_EQ(count_lines(*control, "operator/input: dropping samples with non-finite hand_force_n"), 1);
-  EXPECT_EQ(count_lines(*control, "operator/input: dropping samples with out-of-range speed_m_s"), 1);
-  EXPECT_EQ(count_lines(*control, "dropping samples"), 4) << "one line per fault kind in a burst";
+  EXPECT_EQ(control->count("operator/input: dropping samples with non-finite phi_y_rad"), 1);
+  EXPECT_EQ(control->count("operator/input: dropping samples with out-of-range stick_x"), 1);
+  EXPECT_EQ(control->count("operator/input: dropping samples with non-finite hand_force_n"), 1);
+  EXPECT_EQ(control->count("operator/input: dropping samples with out-of-range speed_m_s"), 1);
+  EXPECT_EQ(control->count("dropping samples"), 4) << "one line per fault kind in a burst";
 
   // After control.fault_log_quiet_s (1 s) without it, the same fault starts a new burst.
   bus.feed_operator(good);
@@ -100,7 +91,7 @@ TEST(ControlInputs, BadOperatorSamplesAreDroppedCountedLoggedOncePerBurstAndChan
     std::this_thread::sleep_for(kHold);
   }
   EXPECT_EQ(dropped_now(bus), burst.size() + 3);
-  EXPECT_EQ(count_lines(*control, "operator/input: dropping samples with non-finite phi_y_rad"), 2);
+  EXPECT_EQ(control->count("operator/input: dropping samples with non-finite phi_y_rad"), 2);
   for (const auto& c : bus.commands_since(t0)) ASSERT_TRUE(same_command(c.msg, baseline));
 
   // Only bad samples: the last good one ages out and the dead man fires. No bad sample
@@ -157,10 +148,10 @@ TEST(ControlInputs, BadPathAndVehicleSamplesAreDroppedAndTheAssistanceCarriesOn)
     ASSERT_EQ(s.msg.e2_m, before.e2_m);
     ASSERT_EQ(s.msg.beta_rad, before.beta_rad);
   }
-  EXPECT_EQ(count_lines(*control, "vision/path: dropping samples with non-finite e2_m"), 1);
-  EXPECT_EQ(count_lines(*control, "vision/path: dropping samples with out-of-range e2_m"), 1);
-  EXPECT_EQ(count_lines(*control, "vision/path: dropping samples with non-finite confidence"), 1);
-  EXPECT_EQ(count_lines(*control, "vehicle/state: dropping samples with non-finite yaw_rad"), 1);
+  EXPECT_EQ(control->count("vision/path: dropping samples with non-finite e2_m"), 1);
+  EXPECT_EQ(control->count("vision/path: dropping samples with out-of-range e2_m"), 1);
+  EXPECT_EQ(control->count("vision/path: dropping samples with non-finite confidence"), 1);
+  EXPECT_EQ(control->count("vehicle/state: dropping samples with non-finite yaw_rad"), 1);
   EXPECT_EQ(control->stop(), 0);
 }
 
@@ -194,7 +185,7 @@ TEST(ControlInputs, MissionPathIsCheckedAgainstTheLimits) {
   ASSERT_TRUE(w.write(map.get()));
   EXPECT_TRUE(
       control->wait_for("mission/path: dropping samples with non-finite segments", std::chrono::seconds(5)));
-  EXPECT_EQ(count_lines(*control, "largest \\|curvature\\|"), 1) << "the bad map was not taken";
+  EXPECT_EQ(control->count("largest \\|curvature\\|"), 1) << "the bad map was not taken";
   EXPECT_EQ(control->stop(), 0);
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/config/key_error.hpp"
 #include "services/haptic_console/core/hud.hpp"
 #include "tests/unit/haptic_console/hud_fixture.hpp"
 
@@ -249,14 +250,40 @@ TEST(Hud, ArduSubModeNames) {
   EXPECT_EQ(ardusub_mode_name(77), "MODE 77");
 }
 
-TEST(Hud, ParamsAreValidated) {
+TEST(Hud, ValidateChecksTheRuleBetweenFieldsWithItsKey) {
   EXPECT_NO_THROW(validate(HudParams{}));
   HudParams p;
-  p.battery_alarm_v = 15.0;
-  EXPECT_THROW(validate(p), std::invalid_argument);
+  p.battery_alarm_v = 15.0;  // above battery_warn_v 14.8
+  try {
+    validate(p);
+    ADD_FAILURE() << "battery_alarm_v above battery_warn_v accepted";
+  } catch (const cohelm::config::KeyError& e) {
+    EXPECT_EQ(e.key(), "hud.battery_alarm_v");
+    EXPECT_EQ(e.rule(), "must be at most hud.battery_warn_v");
+  }
+  p.battery_alarm_v = p.battery_warn_v;  // equal is allowed
+  EXPECT_NO_THROW(validate(p));
+  p.battery_alarm_v = NAN;  // NaN is not "at most": but the key's own range (the Binder) refuses it first
+  EXPECT_NO_THROW(validate(p));
+  // A single field's range is the config Binder's (haptic_console_config.cpp), not repeated here.
   p = HudParams{};
-  p.stale_s = NAN;
-  EXPECT_THROW(validate(p), std::invalid_argument);
+  p.stale_s = 100.0;
+  p.video_min_hz = 1000.0;
+  EXPECT_NO_THROW(validate(p));
+}
+
+TEST(Hud, RefusedGuidanceShowsAssistanceOffWithTheReason) {
+  HudInputs in = normal();
+  ASSERT_EQ(build_hud(in, HudParams{}).assistance.text, "ASSIST ON");
+  in.guidance_refused = "stick map differs from control's: stick_map.rounding control 0.3 console 0.2";
+  const HudView v = build_hud(in, HudParams{});
+  EXPECT_EQ(v.assistance.text,
+            "ASSIST OFF: stick map differs from control's: stick_map.rounding control 0.3 console 0.2");
+  EXPECT_EQ(v.assistance.level, HudLevel::kWarn);
+  EXPECT_TRUE(has_warning(v, "GUIDANCE REFUSED: stick map differs from control's: stick_map.rounding"));
+  EXPECT_TRUE(v.banner);
+  in.guidance_refused.clear();
+  EXPECT_EQ(build_hud(in, HudParams{}).assistance.text, "ASSIST ON");
 }
 
 TEST(VideoMeter, RateAndLatencyOverTheWindow) {
