@@ -1,5 +1,5 @@
 # The haptic_console node over real DDS: the console binary started by the harness, the
-# test process as scripted publisher and subscriber. Domains 40-45 belong to these tests.
+# test process as scripted publisher and subscriber. Domains 40-45 belong to these tests (43: it_haptic_console_fullscreen).
 add_library(haptic_console_it_bus STATIC console_bus.cpp)
 cohelm_warnings(haptic_console_it_bus)
 target_include_directories(haptic_console_it_bus PUBLIC ${PROJECT_SOURCE_DIR})
@@ -17,3 +17,6 @@ add_dependencies(it_haptic_console_display haptic_console)
 cohelm_test(it_haptic_console_hud SOURCES hud_test.cpp
   LIBS haptic_console_it_bus haptic_console_display opencv_imgproc opencv_imgcodecs DOMAIN 45 TIMEOUT 180)
 add_dependencies(it_haptic_console_hud haptic_console recorder)
+cohelm_test(it_haptic_console_fullscreen SOURCES fullscreen_test.cpp
+  LIBS haptic_console_it_bus haptic_console_display opencv_imgproc opencv_imgcodecs DOMAIN 43 TIMEOUT 120)
+add_dependencies(it_haptic_console_fullscreen haptic_console)
