@@ -151,12 +151,33 @@ void draw_heading_tape(const HudView& v, const HudLayout& l, cv::Mat& img) {
            0.9 * l.k, level_colour(v.heading.level));
 }
 
+// s drawn from `at` within `width` px: at the HUD's size if it fits, else smaller (down to
+// 70 %, still readable), else at 70 % cut with ".." (a long reason must not run out of its box
+// over the video).
+void hud_text_within(cv::Mat& img, const std::string& s, cv::Point at, double k, int width,
+                     const cv::Scalar& c) {
+  const int thickness = std::max(1, static_cast<int>(std::lround(k)));
+  const auto text_w = [&](const std::string& t, double scale) {
+    int base = 0;
+    return cv::getTextSize(t, kFont, scale, thickness, &base).width;
+  };
+  double scale = kFontScale * k;
+  const int w = text_w(s, scale);
+  std::string t = s;
+  if (w > width) {
+    scale = std::max(0.7 * kFontScale * k, scale * width / w);
+    for (std::size_t n = s.size(); n > 0 && text_w(t, scale) > width; --n) t = s.substr(0, n - 1) + "..";
+  }
+  cv::putText(img, t, at, kFont, scale, c, thickness, cv::LINE_AA);
+}
+
 void draw_lines(cv::Mat& img, const cv::Rect& r, double k, const std::vector<const HudItem*>& items) {
   shade(img, r);
   const int step = static_cast<int>(std::lround(20 * k));
+  const int pad = static_cast<int>(6 * k);
   int y = r.y + static_cast<int>(std::lround(15 * k));
   for (const HudItem* it : items) {
-    hud_text(img, it->text, {r.x + static_cast<int>(6 * k), y}, k, level_colour(it->level));
+    hud_text_within(img, it->text, {r.x + pad, y}, k, r.width - 2 * pad, level_colour(it->level));
     y += step;
   }
 }

@@ -162,5 +162,22 @@ TEST(HudDisplay, TheHudScalesWithTheVideo) {
   EXPECT_EQ(l.banner.height, 80);
 }
 
+TEST(HudDisplay, ALongReasonStaysInsideItsBox) {
+  // The path rate degraded with vision's reason, longer than the right box is wide: it is
+  // written smaller or cut, never over the video beside the box.
+  DisplayModel m = normal();
+  m.hud.path_valid.rate_hz = 2.0;
+  m.hud.path_reject = "tape lost near the frame's edge in 3 of the last 4 frames";
+  const cv::Mat out = draw(m);
+  const HudLayout l = hud_layout(640, 480);
+  const cv::Scalar amber{0, 190, 255};  // level_colour(kWarn)
+  const cv::Rect inside = l.right;
+  const cv::Rect beside(l.right.x + l.right.width, l.right.y, 640 - (l.right.x + l.right.width),
+                        l.right.height);
+  ASSERT_GT(beside.width, 0);
+  EXPECT_GT(near_colour(out, inside, amber, 40), 20) << "the degraded path line is drawn";
+  EXPECT_EQ(near_colour(out, beside, amber, 40), 0) << "text ran out of the box";
+}
+
 }  // namespace
 }  // namespace cohelm::haptic_console
