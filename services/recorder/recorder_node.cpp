@@ -154,6 +154,7 @@ class TopicLog final : public LogBase {
     header_ = dds::csv::header<T>();
     std::string line = "recv_ns";
     for (const auto& h : header_) line += "," + h;
+    line += ",src_ns";  // the writer's source timestamp (DDS), last so older readers still parse
     if constexpr (std::is_same_v<T, Cam>) {
       data_col_ =
           static_cast<std::size_t>(std::find(header_.begin(), header_.end(), "data") - header_.begin());
@@ -183,7 +184,7 @@ class TopicLog final : public LogBase {
           dds::Owned<T> v;
           if (ddsi_serdata_to_sample(sd[i], &v.get(), nullptr, nullptr)) {
             const int64_t t1 = thread_cpu_ns();
-            write(v.get(), recv);
+            write(v.get(), recv, si[i].source_timestamp);
             const int64_t t2 = thread_cpu_ns();
             if (mcap_ != nullptr) to_mcap(*sd[i], v.get(), recv);
             cpu_->csv_ns += t2 - t1;
@@ -218,7 +219,7 @@ class TopicLog final : public LogBase {
                                 bytes_.size());
   }
 
-  void write(const T& s, int64_t recv) {
+  void write(const T& s, int64_t recv, int64_t src) {
     std::vector<std::string> cells;
     if constexpr (std::is_same_v<T, Cam>) {
       // Frames go to their own files; the row keeps the metadata and the file name.
@@ -248,6 +249,8 @@ class TopicLog final : public LogBase {
       line += ',';
       line += c;
     }
+    line += ',';
+    line += std::to_string(src);
     line += '\n';
     if (std::fputs(line.c_str(), file_) < 0) ++errors_;
     cpu_->csv_bytes += line.size();
@@ -492,7 +495,10 @@ class Stream final : public StreamBase {
     std::vector<std::string> header;
     dds::csv::split(line, header);
     const std::vector<std::string> expect = dds::csv::header<T>();
-    if (header.size() != expect.size() + 1 || !std::equal(expect.begin(), expect.end(), header.begin() + 1))
+    // recv_ns, the type's fields, then src_ns (recordings made before it lack the last one).
+    const bool with_src = header.size() == expect.size() + 2 && header.back() == "src_ns";
+    if ((header.size() != expect.size() + 1 && !with_src) ||
+        !std::equal(expect.begin(), expect.end(), header.begin() + 1))
       throw std::runtime_error(csv_path.string() + ": columns do not match " +
                                std::string(msgs::Reflect<T>::type_name));
     std::size_t data_col = 0;

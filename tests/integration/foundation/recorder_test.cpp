@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
+#include "common/dds/csv.hpp"
 #include "common/dds/json.hpp"
 #include "common/dds/topics.hpp"
 #include "common/dds/typed.hpp"
@@ -56,6 +58,29 @@ TEST(Recorder, SigkillLosesAtMostOneSecond) {
               (static_cast<double>(sent) - static_cast<double>(rows)) / rate_hz);
   EXPECT_GE(static_cast<double>(rows), sent - rate_hz * 1.0);
   EXPECT_LE(rows, static_cast<std::size_t>(sent));
+  // The last column is the writer's DDS source timestamp: taken by dds_write after this
+  // process stamped the sample, before the recorder received it (one clock, one machine).
+  std::ifstream f(dir / "control_command.csv");
+  std::string line;
+  std::vector<std::string> header, cells;
+  ASSERT_TRUE(std::getline(f, line) && dds::csv::split(line, header));
+  ASSERT_EQ(header.back(), "src_ns");
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t recv_i = col("recv_ns"), stamp_i = col("stamp_ns"), src_i = header.size() - 1;
+  ASSERT_LT(stamp_i, header.size());
+  std::size_t checked = 0;
+  while (std::getline(f, line)) {
+    if (!dds::csv::split(line, cells) || cells.size() != header.size()) continue;  // the row cut by SIGKILL
+    const long long recv = std::stoll(cells[recv_i]), stamp = std::stoll(cells[stamp_i]),
+                    src = std::stoll(cells[src_i]);
+    EXPECT_GE(src, stamp) << line;
+    EXPECT_LT(src - stamp, 50'000'000LL) << line;  // within 50 ms of the stamp
+    EXPECT_GE(recv, src) << line;
+    ++checked;
+  }
+  EXPECT_GE(checked + 1, rows);
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,6 @@
 """The latency budget (cohelm_analysis.latency, tools/latency.py) on a small synthetic
 recording whose every hop is known: frames captured every 33 ms, received by vision
-2 ms later, observations 3 ms after that, the first command 0.5 ms later (and a second,
+2 ms later (published by the camera 0.6 ms after capture), observations 3 ms after that, the first command 0.5 ms later (and a second,
 operator-triggered one carrying the same frame 5 ms later), applied 4 ms after it."""
 
 import csv
@@ -26,14 +26,14 @@ def write(path: Path, header, rows):
         w.writerows(rows)
 
 
-def make_recording(root: Path, drop_column: str | None = None) -> Path:
+def make_recording(root: Path, drop_column: str | None = None, with_src: bool = True) -> Path:
     rec = root / "recording"
     rec.mkdir()
     cam, obs, cmd, gd, st = [], [], [], [], []
     seq = 0
     for i in range(N):
         cap = T0 + i * 33 * MS
-        cam.append([cap + 1 * MS, cap, i])
+        cam.append([cap + 1 * MS, cap, i, cap + 6 * MS // 10])
         recv = cap + 2 * MS
         pub = recv + 3 * MS
         obs.append([pub + 100, pub, cap, i, recv])
@@ -45,7 +45,10 @@ def make_recording(root: Path, drop_column: str | None = None) -> Path:
         seq += 1
         cmd.append([first + 5 * MS + 100, first + 5 * MS, seq, cap, i])  # same frame, later
         st.append([seq, first + 9 * MS])
-    write(rec / "camera_image.csv", ["recv_ns", "stamp_ns", "seq"], cam)
+    if with_src:
+        write(rec / "camera_image.csv", ["recv_ns", "stamp_ns", "seq", "src_ns"], cam)
+    else:  # a recording made before the recorder kept the source timestamp
+        write(rec / "camera_image.csv", ["recv_ns", "stamp_ns", "seq"], [r[:3] for r in cam])
     obs_header = ["recv_ns", "stamp_ns", "frame_stamp_ns", "frame_seq", "frame_recv_ns"]
     if drop_column:
         i = obs_header.index(drop_column)
@@ -71,6 +74,9 @@ class Budget(unittest.TestCase):
         hops = {h.name: h.stats() for h in latency.hops(latency.recording_dir(self.root))}
         expect = {
             "capture -> camera/image at the recorder": 1.0,
+            "capture -> camera/image published (render, encode)": 0.6,
+            "camera/image published -> at the recorder": 0.4,
+            "camera/image published -> received by vision": 1.4,
             "capture -> received by vision": 2.0,
             "vision: received -> vision/path": 3.0,
             "vision/path -> control/command": 0.5,  # the first command of the frame only
@@ -87,6 +93,13 @@ class Budget(unittest.TestCase):
         self.assertEqual(hops["vision/path -> control/command"]["n"], N)
         self.assertEqual(hops["control/command -> applied by vehicle_io"]["n"], 2 * N)  # both commands, 4 ms each
         self.assertEqual(hops["capture -> applied (total)"]["n"], N)
+
+    def test_an_older_recording_without_source_stamps_has_the_other_hops(self):
+        make_recording(self.root, with_src=False)
+        hops = {h.name: h.stats() for h in latency.hops(latency.recording_dir(self.root))}
+        self.assertEqual(len(hops), 8)
+        self.assertNotIn("camera/image published -> received by vision", hops)
+        self.assertAlmostEqual(hops["capture -> received by vision"]["p50_ms"], 2.0, places=6)
 
     def test_percentiles_and_table(self):
         h = latency.Hop("x", np.arange(1, 101, dtype=float))
@@ -111,7 +124,7 @@ class Budget(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("| capture -> control/command (total) | 50 | 5.50 | 5.50 | 5.50 |", r.stdout)
         self.assertGreater(png.stat().st_size, 1000)
-        self.assertEqual(len(json.loads(js.read_text())), 8)
+        self.assertEqual(len(json.loads(js.read_text())), 11)
         r = subprocess.run([PYTHON, str(TOOLS_DIR / "latency.py"), str(self.root / "nothing")],
                            capture_output=True, text=True, timeout=60)
         self.assertEqual(r.returncode, 2)

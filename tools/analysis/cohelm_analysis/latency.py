@@ -10,6 +10,12 @@ Hops (each row of the table), matched by the frame a sample came from:
 
 - capture -> camera/image at the recorder: CameraImage.recv_ns - stamp_ns (render/encode
   and DDS to one subscriber; the sim's capture is the time of the state it renders)
+- capture -> camera/image published (render, encode): CameraImage.src_ns - stamp_ns, where
+  src_ns is the DDS source timestamp the writer's dds_write took (the recorder keeps it as
+  the last column since this was added; older recordings lack the three src_ns hops)
+- camera/image published -> at the recorder: recv_ns - src_ns
+- camera/image published -> received by vision: PathObservation.frame_recv_ns minus the
+  src_ns of its frame (matched by stamp and seq)
 - capture -> received by vision: PathObservation.frame_recv_ns - frame_stamp_ns
 - vision: received -> vision/path published: stamp_ns - frame_recv_ns (decode, tape, tags)
 - vision/path -> control/command: the first command carrying the observation's frame
@@ -88,6 +94,10 @@ def _first_by_key(keys: np.ndarray, values: np.ndarray) -> dict:
 
 def hops(rec: Path) -> list[Hop]:
     cam = read_columns(rec / "camera_image.csv", ("recv_ns", "stamp_ns"))
+    try:
+        cam_src = read_columns(rec / "camera_image.csv", ("stamp_ns", "seq", "src_ns"))
+    except LatencyError:
+        cam_src = None  # recorded before the recorder kept the source timestamp
     obs = read_columns(rec / "vision_path.csv", ("stamp_ns", "frame_stamp_ns", "frame_seq", "frame_recv_ns"))
     cmd = read_columns(rec / "control_command.csv", ("stamp_ns", "seq", "frame_stamp_ns", "frame_seq"))
     gd = read_columns(rec / "control_guidance.csv", ("recv_ns", "stamp_ns"))
@@ -96,6 +106,18 @@ def hops(rec: Path) -> list[Hop]:
 
     out = [Hop("capture -> camera/image at the recorder", (cam["recv_ns"] - cam["stamp_ns"]) * ms)]
     got = (obs["frame_recv_ns"] > 0) & (obs["frame_stamp_ns"] > 0)
+    if cam_src is not None:
+        ok = cam_src["src_ns"] > 0
+        out.append(Hop("capture -> camera/image published (render, encode)",
+                       (cam_src["src_ns"] - cam_src["stamp_ns"])[ok] * ms))
+        out.append(Hop("camera/image published -> at the recorder", (cam["recv_ns"] - cam_src["src_ns"])[ok] * ms))
+        src_of = {(st, sq): src for st, sq, src in zip(cam_src["stamp_ns"].tolist(), cam_src["seq"].tolist(),
+                                                       cam_src["src_ns"].tolist()) if src > 0}
+        to_vision = [r - src_of[(st, sq)] for st, sq, r, g in zip(obs["frame_stamp_ns"].tolist(),
+                                                                   obs["frame_seq"].tolist(),
+                                                                   obs["frame_recv_ns"].tolist(), got.tolist())
+                     if g and (st, sq) in src_of]
+        out.append(Hop("camera/image published -> received by vision", np.asarray(to_vision, dtype=np.float64) * ms))
     out.append(Hop("capture -> received by vision", (obs["frame_recv_ns"] - obs["frame_stamp_ns"])[got] * ms))
     out.append(Hop("vision: received -> vision/path", (obs["stamp_ns"] - obs["frame_recv_ns"])[got] * ms))
 
