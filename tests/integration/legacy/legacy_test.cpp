@@ -6,7 +6,8 @@
 // - the console takes an older TRIAL_START's seeds from its detail text, a new one's from
 //   the typed fields (even when the text says otherwise);
 // - the recorder records an older TRIAL_START; its replay, from recording.mcap (the old
-//   bytes) and from a trial_event.csv with the old columns, gives today's readers the event
+//   bytes) and from trial_event.csv files with the old columns (with and without issue 13's
+//   trailing src_ns), gives today's readers the event
 //   with seeds_set false and the detail intact, which the console reads as above.
 #include <gtest/gtest.h>
 
@@ -134,33 +135,42 @@ TEST(LegacyPublishers, ARecordingOfAnOlderTrialStartReplaysFromMcapAndFromOldCsv
   const std::vector<std::string> csv_lines = read_lines(dir / "trial_event.csv");
   ASSERT_EQ(csv_lines.size(), 2u) << "header and the one event";
 
-  // An old recorder wrote the columns of the old type: drop the three appended ones.
-  std::vector<std::string> old_csv;
-  for (const std::string& l : csv_lines) {
-    std::vector<std::string> cells;
-    ASSERT_TRUE(dds::csv::split(l, cells));
-    ASSERT_EQ(cells.size(), dds::csv::header<EventMsg>().size() + 1);
-    cells.resize(cells.size() - 3);
-    std::string out;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (i > 0) out += ',';
-      out += dds::csv::quote(cells[i]);
-    }
-    old_csv.push_back(out);
-  }
-  ASSERT_EQ(old_csv[0], "recv_ns,stamp_ns,kind,trial_index,participant,mode,value,detail");
+  // Recorders before issue 16 wrote the columns of the old type: the three appended ones
+  // dropped (they sit before src_ns, the last column since issue 13); older ones still had
+  // no src_ns either.
+  const std::size_t fields = dds::csv::header<EventMsg>().size();
   const fs::path old_dir = dir.string() + "_oldcsv";
-  fs::remove_all(old_dir);
-  fs::create_directories(old_dir);
-  {
-    std::ofstream f(old_dir / "trial_event.csv");
-    for (const std::string& l : old_csv) f << l << "\n";
+  const fs::path older_dir = dir.string() + "_oldercsv";
+  for (const fs::path& d : {old_dir, older_dir}) {
+    fs::remove_all(d);
+    fs::create_directories(d);
+    std::ofstream f(d / "trial_event.csv");
+    for (const std::string& l : csv_lines) {
+      std::vector<std::string> cells;
+      ASSERT_TRUE(dds::csv::split(l, cells));
+      ASSERT_EQ(cells.size(), fields + 2) << "recv_ns, the fields, src_ns: " << l;
+      if (cells[0] == "recv_ns") ASSERT_EQ(cells.back(), "src_ns");
+      cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(fields + 1 - 3),
+                  cells.begin() + static_cast<std::ptrdiff_t>(fields + 1));
+      if (d == older_dir) cells.pop_back();
+      std::string out;
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        if (i > 0) out += ',';
+        out += dds::csv::quote(cells[i]);
+      }
+      if (cells[0] == "recv_ns") {
+        EXPECT_EQ(out, std::string("recv_ns,stamp_ns,kind,trial_index,participant,mode,value,detail") +
+                           (d == old_dir ? ",src_ns" : ""));
+      }
+      f << out << "\n";
+    }
   }
 
   dds::Participant pp(dds::resolve_domain(std::nullopt));
-  const std::vector<std::pair<fs::path, std::string>> sources{{dir, "mcap"}, {old_dir, "csv"}};
+  const std::vector<std::pair<fs::path, std::string>> sources{
+      {dir, "mcap"}, {old_dir, "csv"}, {older_dir, "csv"}};
   for (const auto& [from, source] : sources) {
-    SCOPED_TRACE(source);
+    SCOPED_TRACE(from.string() + " " + source);
     auto console = start_console({"--hand", "none"});
     ASSERT_TRUE(console);
     ConsoleBus bus(pp);
@@ -180,4 +190,5 @@ TEST(LegacyPublishers, ARecordingOfAnOlderTrialStartReplaysFromMcapAndFromOldCsv
   }
   fs::remove_all(dir);
   fs::remove_all(old_dir);
+  fs::remove_all(older_dir);
 }
