@@ -149,7 +149,9 @@ TEST(LegacyPublishers, ARecordingOfAnOlderTrialStartReplaysFromMcapAndFromOldCsv
       std::vector<std::string> cells;
       ASSERT_TRUE(dds::csv::split(l, cells));
       ASSERT_EQ(cells.size(), fields + 2) << "recv_ns, the fields, src_ns: " << l;
-      if (cells[0] == "recv_ns") ASSERT_EQ(cells.back(), "src_ns");
+      if (cells[0] == "recv_ns") {
+        ASSERT_EQ(cells.back(), "src_ns");
+      }
       cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(fields + 1 - 3),
                   cells.begin() + static_cast<std::ptrdiff_t>(fields + 1));
       if (d == older_dir) cells.pop_back();
