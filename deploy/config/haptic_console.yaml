@@ -12,6 +12,7 @@ loop:
   dt_max_s: 0.01  # [0.001, 0.1] s; longest time step one cycle advances the device by after a late wake-up
   rt_priority: 80  # [0, 99] 1; SCHED_FIFO priority of the loop thread; 0: normal scheduling (needs CAP_SYS_NICE when > 0)
   status_timeout_s: 0.5  # [0.05, 10] s; control/status older than this counts as no assistance for the simulated operator
+  vehicle_state_timeout_s: 1  # [0.1, 10] s; vehicle/state older than this: the vehicle's arming is unknown and the arm chord asks to arm
 stick:
   inertia_kg_m2: 0.001  # [1e-05, 0.1] kg m^2; simulated stick: grip + shaft + rotor inertia
   grip_lever_m: 0.1  # [0.02, 0.3] m; simulated stick: pivot to grip
@@ -52,6 +53,7 @@ sim:
   participant: 1  # [1, 100000] 1; participant until a TRIAL_START names one
   population_seed: 1  # [0, 9007199254740992] 1; population seed until a TRIAL_START gives one
   trial_seed: 1  # [0, 9007199254740992] 1; trial seed (-> the operator's noise seed) until a TRIAL_START gives one
+  button_script: ""  # any text; sim device: scripted button presses 'T NAME[+NAME..] HOLD; ...' (s from the start; tests, demos); empty: none
 operator:
   reaction_delay_s: 0.25  # [0, 1.5] s; perceptual + central delay (drawn per participant)
   perception_rate_hz: 30  # [5, 1000] Hz; rate at which it takes in the image
@@ -110,10 +112,8 @@ sdl:
   longitudinal_axis: 1  # [0, 15] 1; axis giving stick_x
   longitudinal_invert: true  # true or false; negate the longitudinal axis (SDL: > 0 back; stick_x: > 0 forward)
   axis_deadband: 0.02  # [0, 0.49] 1; dead band of both axes, share of full deflection
-  button_assist_off: 0  # [-1, 31] 1; button held for assistance off; -1: none
-  button_mode_toggle: 1  # [-1, 31] 1; button toggling the mode request MC <-> CC; -1: none
-  button_arm: 2  # [-1, 31] 1; button arming / disarming the input; -1: none
-  require_arm: true  # true or false; zero input until armed with the stick centred (after start and re-plug)
+  mapping_file: ""  # any text; SDL GameController mapping file (gamecontrollerdb.txt format) for pads SDL does not know; empty: SDL's built-in mappings
+  require_arm: true  # true or false; zero input until the arm chord with the sticks centred (after start and re-plug)
   arm_centre_max: 0.1  # [0.001, 1] 1; both axes within this share of deflection to arm
   force_max_n: 3.5  # [0.01, 50] N; the device's force at the grip at full effect level
   force_invert: false  # true or false; negate the rendered force
@@ -121,6 +121,20 @@ sdl:
   io_rate_hz: 1000  # [100, 2000] Hz; polling rate of the SDL thread
   reading_timeout_s: 0.05  # [0.005, 1] s; an SDL-thread reading older than this is a device error (force released)
   rate_filter_tc_s: 0.005  # [0, 0.1] s; low-pass time constant of the stick rate estimate
+buttons:
+  arm_a: "start"  # any text; first button of the arm chord (an SDL GameController button name, README; empty: none)
+  arm_b: "back"  # any text; second button of the arm chord (an SDL GameController button name, README; empty: none)
+  disarm: "b"  # any text; one press disarms the vehicle (an SDL GameController button name, README; empty: none)
+  assist_off: "leftshoulder"  # any text; held: assistance off (an SDL GameController button name, README; empty: none)
+  mode_toggle: "y"  # any text; each press toggles the mode request MC <-> CC (an SDL GameController button name, README; empty: none)
+  marker: "x"  # any text; each press sets a marker (operator/input marker_count) (an SDL GameController button name, README; empty: none)
+  gain_up: "dpup"  # any text; each press: one speed gain step up (an SDL GameController button name, README; empty: none)
+  gain_down: "dpdown"  # any text; each press: one speed gain step down (an SDL GameController button name, README; empty: none)
+  debounce_s: 0.02  # [0, 0.2] s; a button change counts after holding this long
+  chord_window_s: 0.3  # [0.001, 2] s; the arm chord's second button pressed within this of the first
+  chord_hold_s: 0.5  # [0, 5] s; both chord buttons held this long to act
+  gain_steps: 5  # [1, 10] 1; speed gain steps: gain = step / gain_steps
+  gain_start: 5  # [1, 10] 1; gain step at start; at most buttons.gain_steps
 display:
   rate_hz: 30  # [1, 30] Hz; window redraw rate
   scale: 1  # [0.25, 4] 1; scale of the camera image on screen

@@ -80,9 +80,13 @@ LoopOutbox ConsoleLoop::cycle(double t_s, double dt_s, const LoopInbox& in) {
     di.assist.reason = AssistReason::kPathStale;
   }
   if (in.guidance) di.assist.phi_d_rad = in.guidance->phi_d_rad;
+  if (in.vehicle && t_s - in.vehicle->received_s <= p_.vehicle_state_timeout_s)
+    di.vehicle_armed = in.vehicle->armed;
 
   LoopOutbox o;
   o.dev = dev_.step(di);
+  // The speed gain is the console's: control and the recording get V already scaled.
+  o.dev.speed_m_s *= o.dev.speed_gain;
   // An odd number of presses since the last cycle flips the request.
   if (((o.dev.mode_toggles - toggles_seen_) & 1U) != 0U) {
     mode_ = mode_ == ModeRequest::kCc ? ModeRequest::kMc : ModeRequest::kCc;
@@ -131,6 +135,10 @@ static_assert(static_cast<int>(ModeRequest::kNone) == cohelm_input_MODE_REQUEST_
 static_assert(static_cast<int>(ModeRequest::kMc) == cohelm_input_MODE_REQUEST_MC);
 static_assert(static_cast<int>(ModeRequest::kCc) == cohelm_input_MODE_REQUEST_CC);
 static_assert(msgs::EnumInfo<cohelm_input_ModeRequest>::names.size() == 3);
+static_assert(static_cast<int>(ArmRequest::kNone) == cohelm_input_ARM_REQUEST_NONE);
+static_assert(static_cast<int>(ArmRequest::kArm) == cohelm_input_ARM_REQUEST_ARM);
+static_assert(static_cast<int>(ArmRequest::kDisarm) == cohelm_input_ARM_REQUEST_DISARM);
+static_assert(msgs::EnumInfo<cohelm_input_ArmRequest>::names.size() == 3);
 static_assert(static_cast<int>(ControlMode::kManual) == cohelm_control_MODE_MC);
 static_assert(static_cast<int>(ControlMode::kCooperative) == cohelm_control_MODE_CC);
 static_assert(msgs::EnumInfo<cohelm_control_Mode>::names.size() == 2);
@@ -195,6 +203,8 @@ class ConsoleNode {
         status_r_(pp_, cfg.topics.control_status, profile_of(dds::topics::kControlStatus), cfg.qos),
         // Keyless: every writer's events share one instance, so keep several between takes.
         trial_r_(pp_, cfg.topics.trial_event, profile_of(dds::topics::kTrialEvent), cfg.qos, true, 16),
+        // The arm chord's meaning (arm or disarm) follows the vehicle's state; the HUD shows it.
+        vehicle_r_(pp_, cfg.topics.vehicle_state, profile_of(dds::topics::kVehicleState), cfg.qos),
         input_w_(pp_, cfg.topics.operator_input, profile_of(dds::topics::kOperatorInput), cfg.qos),
         ws_(pp_) {
     if (sim_ != nullptr && sim_->params().operator_enabled) {
@@ -205,7 +215,6 @@ class ConsoleNode {
     if (cfg.display) {
       image_r_.emplace(pp_, cfg.topics.camera_image, profile_of(dds::topics::kCameraImage), cfg.qos);
       path_r_.emplace(pp_, cfg.topics.vision_path, profile_of(dds::topics::kVisionPath), cfg.qos);
-      vehicle_r_.emplace(pp_, cfg.topics.vehicle_state, profile_of(dds::topics::kVehicleState), cfg.qos);
       recorder_watch_.emplace(pp_, "cohelm/recorder");  // HUD: is a recorder on the bus?
     }
     ws_.attach(ctx.stop_condition(), 0);
@@ -217,7 +226,7 @@ class ConsoleNode {
     if (map_r_) ws_.attach(map_r_->data_condition(), cookie++);
     if (image_r_) ws_.attach(image_r_->data_condition(), cookie++);
     if (path_r_) ws_.attach(path_r_->data_condition(), cookie++);
-    if (vehicle_r_) ws_.attach(vehicle_r_->data_condition(), cookie++);
+    ws_.attach(vehicle_r_.data_condition(), cookie++);
     trial_.participant = cfg.participant;
     trial_.population_seed = static_cast<std::uint64_t>(cfg.population_seed);
     trial_.trial_seed = static_cast<std::uint64_t>(cfg.trial_seed);
@@ -281,13 +290,14 @@ class ConsoleNode {
   std::unique_ptr<Device> make_device() {
     const ConsoleParams cp = console_params(cfg_);
     if (cfg_.device == "sdl") {
-      auto d = std::make_unique<SdlDevice>(cfg_.sdl, cp.haptic, cp.speed, cp.yaw);
+      auto d = std::make_unique<SdlDevice>(cfg_.sdl, cp.haptic, cp.speed, cp.yaw, cfg_.buttons);
       sdl_ = d.get();
       return d;
     }
     SimDeviceParams sp = cfg_.sim;
     sp.operator_enabled = cfg_.hand == "operator";
-    auto d = std::make_unique<SimDevice>(cp, sp);
+    sp.button_script = button_script_of(cfg_);
+    auto d = std::make_unique<SimDevice>(cp, sp, cfg_.buttons);
     sim_ = d.get();
     return d;
   }
@@ -426,15 +436,14 @@ class ConsoleNode {
         }
       });
     }
-    if (vehicle_r_) {
-      vehicle_r_->take_each([&](const VehicleMsg& m, const dds_sample_info_t&) {
-        if (!dds::all_finite(m) || !(m.camera_distance_m > 0.0))
-          return drop(Fault::kVehicle, "non-finite field or camera distance <= 0", now_s);
-        model_.has_camera_distance = true;
-        model_.camera_distance_m = m.camera_distance_m;
-        hud_vehicle(model_.hud, m, now_s);
-      });
-    }
+    vehicle_r_.take_each([&](const VehicleMsg& m, const dds_sample_info_t&) {
+      if (!dds::all_finite(m) || !(m.camera_distance_m > 0.0))
+        return drop(Fault::kVehicle, "non-finite field or camera distance <= 0", now_s);
+      inbox_.vehicle = VehicleArmSample{now_s, m.armed};
+      model_.has_camera_distance = true;
+      model_.camera_distance_m = m.camera_distance_m;
+      hud_vehicle(model_.hud, m, now_s);
+    });
   }
 
   void on_image(const ImageMsg& m, double now_s) {
@@ -554,6 +563,10 @@ class ConsoleNode {
     msg.mode_request = static_cast<cohelm_input_ModeRequest>(o.mode_request);
     msg.device_ok = o.dev.device_ok;
     msg.hand_force_n = o.dev.hand_force_n;
+    msg.arm_request = static_cast<cohelm_input_ArmRequest>(o.dev.arm_request);
+    msg.arm_request_count = o.dev.arm_requests;
+    msg.marker_count = o.dev.markers;
+    msg.speed_gain = o.dev.speed_gain;
     if (!input_w_.write(msg)) drop(Fault::kWrite, "operator/input write failed", now_s);
     log_changes(o);
     if (display_) {
@@ -607,6 +620,14 @@ class ConsoleNode {
     }
     if (!first && o.dev.assist_off != last_out_.dev.assist_off)
       log.info(o.dev.assist_off ? "assist-off button held" : "assist-off button released");
+    if (o.dev.arm_requests != last_out_.dev.arm_requests)
+      log.info("pilot asks to {} the vehicle (request {})", arm_request_name(o.dev.arm_request),
+               o.dev.arm_requests);
+    if (o.dev.arm_refused != last_out_.dev.arm_refused)
+      log.warn("arm chord refused: centre both sticks first");
+    if (o.dev.markers != last_out_.dev.markers) log.info("marker {} set", o.dev.markers);
+    if (!first && o.dev.speed_gain != last_out_.dev.speed_gain)
+      log.info("speed gain {:.0f} %", 100.0 * o.dev.speed_gain);
   }
 
   void publish_recognitions() {
@@ -657,14 +678,13 @@ class ConsoleNode {
             log.warn("no force feedback ({}): running as a plain joystick, no guidance force", e.text);
           }
           break;
+        case SdlEvent::Kind::kMappings:
+          log.info("SDL: {} ({})", e.text, cfg_.sdl.mapping_file);
+          break;
         case SdlEvent::Kind::kError:
           log.error("SDL: {}", e.text);
           break;
       }
-    }
-    if (sdl_->arm_refused() != arm_refused_) {
-      arm_refused_ = sdl_->arm_refused();
-      log.warn("arm refused: centre both axes first");
     }
   }
 
@@ -713,11 +733,11 @@ class ConsoleNode {
   dds::Reader<GuidanceMsg> guidance_r_;
   dds::Reader<StatusMsg> status_r_;
   dds::Reader<EventMsg> trial_r_;
+  dds::Reader<VehicleMsg> vehicle_r_;
   std::optional<dds::Reader<TruthMsg>> truth_r_;
   std::optional<dds::Reader<MapMsg>> map_r_;
   std::optional<dds::Reader<ImageMsg>> image_r_;
   std::optional<dds::Reader<PathMsg>> path_r_;
-  std::optional<dds::Reader<VehicleMsg>> vehicle_r_;
   dds::Writer<InputMsg> input_w_;
   std::optional<dds::Writer<EventMsg>> event_w_;
   dds::WaitSet ws_;
@@ -756,7 +776,6 @@ class ConsoleNode {
   LoopOutbox last_out_;
   std::uint64_t recognitions_dropped_{0};
   bool no_ff_warned_{false};
-  std::uint32_t arm_refused_{0};
 };
 
 }  // namespace

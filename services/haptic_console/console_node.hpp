@@ -40,11 +40,18 @@ struct StatusSample {
   AssistReason reason{AssistReason::kManualMode};
 };
 
+/// vehicle/state's arming as the loop uses it (what the arm chord asks depends on it).
+struct VehicleArmSample {
+  double received_s{0.0};  ///< monotonic receipt time, s
+  bool armed{false};
+};
+
 /// DDS thread -> loop: the newest value of every input.
 struct LoopInbox {
   std::optional<GuidanceSample> guidance;
   std::optional<StatusSample> status;
   std::optional<TruthSample> truth;
+  std::optional<VehicleArmSample> vehicle;
   std::uint32_t trial_seq{0};  ///< counts TRIAL_START events; a change applies trial_mode
   ModeRequest trial_mode{ModeRequest::kNone};
 };

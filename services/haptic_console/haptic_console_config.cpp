@@ -1,5 +1,7 @@
 #include "services/haptic_console/haptic_console_config.hpp"
 
+#include <fstream>
+
 #include "common/stickmap/stick_map_config.hpp"
 
 namespace cohelm::haptic_console {
@@ -25,6 +27,8 @@ void describe(config::Binder& b, Config& c) {
             "SCHED_FIFO priority of the loop thread; 0: normal scheduling (needs CAP_SYS_NICE when > 0)");
   b.num("loop.status_timeout_s", c.loop.status_timeout_s, 0.05, 10.0, "s",
         "control/status older than this counts as no assistance for the simulated operator");
+  b.num("loop.vehicle_state_timeout_s", c.loop.vehicle_state_timeout_s, 0.1, 10.0, "s",
+        "vehicle/state older than this: the vehicle's arming is unknown and the arm chord asks to arm");
 
   StickParams& s = c.console.stick;
   b.num("stick.inertia_kg_m2", s.inertia_kg_m2, 1e-5, 0.1, "kg m^2",
@@ -83,6 +87,9 @@ void describe(config::Binder& b, Config& c) {
             "population seed until a TRIAL_START gives one");
   b.integer("sim.trial_seed", c.trial_seed, 0, std::int64_t{1} << 53, "1",
             "trial seed (-> the operator's noise seed) until a TRIAL_START gives one");
+  b.text("sim.button_script", c.button_script,
+         "sim device: scripted button presses 'T NAME[+NAME..] HOLD; ...' (s from the start; tests, demos); "
+         "empty: none");
 
   OperatorParams& o = c.op;
   b.num("operator.reaction_delay_s", o.reaction_delay_s, 0.0, 1.5, "s",
@@ -172,13 +179,11 @@ void describe(config::Binder& b, Config& c) {
          "negate the longitudinal axis (SDL: > 0 back; stick_x: > 0 forward)");
   b.num("sdl.axis_deadband", d.axis_deadband, 0.0, 0.49, "1",
         "dead band of both axes, share of full deflection");
-  b.integer("sdl.button_assist_off", d.button_assist_off, -1, 31, "1",
-            "button held for assistance off; -1: none");
-  b.integer("sdl.button_mode_toggle", d.button_mode_toggle, -1, 31, "1",
-            "button toggling the mode request MC <-> CC; -1: none");
-  b.integer("sdl.button_arm", d.button_arm, -1, 31, "1", "button arming / disarming the input; -1: none");
+  b.text("sdl.mapping_file", d.mapping_file,
+         "SDL GameController mapping file (gamecontrollerdb.txt format) for pads SDL does not know; "
+         "empty: SDL's built-in mappings");
   b.flag("sdl.require_arm", d.require_arm,
-         "zero input until armed with the stick centred (after start and re-plug)");
+         "zero input until the arm chord with the sticks centred (after start and re-plug)");
   b.num("sdl.arm_centre_max", d.arm_centre_max, 0.001, 1.0, "1",
         "both axes within this share of deflection to arm");
   b.num("sdl.force_max_n", d.force_max_n, 0.01, 50.0, "N",
@@ -190,6 +195,25 @@ void describe(config::Binder& b, Config& c) {
         "an SDL-thread reading older than this is a device error (force released)");
   b.num("sdl.rate_filter_tc_s", d.rate_filter_tc_s, 0.0, 0.1, "s",
         "low-pass time constant of the stick rate estimate");
+
+  ButtonParams& k = c.buttons;
+  const char* names = " (an SDL GameController button name, README; empty: none)";
+  b.text("buttons.arm_a", k.arm_a, std::string("first button of the arm chord") + names);
+  b.text("buttons.arm_b", k.arm_b, std::string("second button of the arm chord") + names);
+  b.text("buttons.disarm", k.disarm, std::string("one press disarms the vehicle") + names);
+  b.text("buttons.assist_off", k.assist_off, std::string("held: assistance off") + names);
+  b.text("buttons.mode_toggle", k.mode_toggle,
+         std::string("each press toggles the mode request MC <-> CC") + names);
+  b.text("buttons.marker", k.marker,
+         std::string("each press sets a marker (operator/input marker_count)") + names);
+  b.text("buttons.gain_up", k.gain_up, std::string("each press: one speed gain step up") + names);
+  b.text("buttons.gain_down", k.gain_down, std::string("each press: one speed gain step down") + names);
+  b.num("buttons.debounce_s", k.debounce_s, 0.0, 0.2, "s", "a button change counts after holding this long");
+  b.num("buttons.chord_window_s", k.chord_window_s, 0.001, 2.0, "s",
+        "the arm chord's second button pressed within this of the first");
+  b.num("buttons.chord_hold_s", k.chord_hold_s, 0.0, 5.0, "s", "both chord buttons held this long to act");
+  b.integer("buttons.gain_steps", k.gain_steps, 1, 10, "1", "speed gain steps: gain = step / gain_steps");
+  b.integer("buttons.gain_start", k.gain_start, 1, 10, "1", "gain step at start; at most buttons.gain_steps");
 
   DisplayParams& w = c.disp;
   b.num("display.rate_hz", w.rate_hz, 1.0, 30.0, "Hz", "window redraw rate");
@@ -232,6 +256,13 @@ ConsoleParams console_params(const Config& c) {
   return p;
 }
 
+std::vector<ScriptedPress> button_script_of(const Config& c) {
+  std::string why;
+  std::optional<std::vector<ScriptedPress>> s = parse_button_script(c.button_script, &why);
+  if (!s) throw config::ConfigError("sim.button_script: " + why);
+  return *s;
+}
+
 ModeRequest mode_of(const std::string& s) {
   return s == "cc" ? ModeRequest::kCc : (s == "mc" ? ModeRequest::kMc : ModeRequest::kNone);
 }
@@ -248,6 +279,16 @@ void validate(const Config& c) {
     const SimOperator op(c.op, w, check.yaw_map(), check.speed_map());
   } catch (const config::KeyError& e) {
     throw config::ConfigError(e.key() + ": " + e.rule());
+  }
+  try {
+    const ButtonLogic check(c.buttons);
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(e.what());  // "buttons.<key>: ..."
+  }
+  (void)button_script_of(c);
+  // SDL reads the mapping file at start; that it is there and readable is known now.
+  if (!c.sdl.mapping_file.empty() && !std::ifstream(c.sdl.mapping_file).good()) {
+    throw config::ConfigError("sdl.mapping_file: cannot read '" + c.sdl.mapping_file + "'");
   }
   if (c.sdl.lateral_axis == c.sdl.longitudinal_axis) {
     throw config::ConfigError("sdl.longitudinal_axis: must differ from sdl.lateral_axis");

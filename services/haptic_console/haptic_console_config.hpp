@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "common/config/config.hpp"
 #include "common/dds/qos_config.hpp"
@@ -32,6 +33,9 @@ struct LoopParams {
   /// control/status older than this counts as "no assistance" for the simulated operator;
   /// default 0.5, range [0.05, 10], s (control publishes at 50 Hz).
   double status_timeout_s{0.5};
+  /// vehicle/state older than this: the vehicle's arming counts as unknown, and the arm
+  /// chord asks to arm; default 1, range [0.1, 10], s (vehicle_io publishes at 50 Hz).
+  double vehicle_state_timeout_s{1.0};
   /// Mode requested until a trial or the mode button changes it; default kMc.
   ModeRequest default_mode{ModeRequest::kMc};
 };
@@ -70,6 +74,10 @@ struct Config {
   /// The simulated participant's parameters before the population draw (operator.*).
   OperatorParams op{};
   SdlParams sdl{};
+  /// The gamepad's buttons (buttons.*; SDL GameController names), both devices.
+  ButtonParams buttons{};
+  /// sim.button_script: scripted presses of the sim device (core/pilot_actions.hpp); "" none.
+  std::string button_script{};
   DisplayParams disp{};
   dds::QosConfig qos{};
   dds::topics::Names topics{};
@@ -84,6 +92,9 @@ void validate(const Config& c);
 
 /// The core's parameters of a loaded Config (the simulated stick's travel is stick_map.phi_max_rad).
 ConsoleParams console_params(const Config& c);
+
+/// sim.button_script parsed; throws config::ConfigError naming the key when malformed.
+std::vector<ScriptedPress> button_script_of(const Config& c);
 
 /// console.default_mode as a ModeRequest.
 ModeRequest mode_of(const std::string& s);

@@ -108,6 +108,10 @@ class Backend {
   /// The setpoint and arming to act on until the next call. A disarmed vehicle ignores
   /// the setpoint and its thrusters stop.
   virtual void apply(const Setpoint& sp, bool armed) = 0;
+  /// The pilot asked to arm or disarm (operator/input), on top of apply()'s arming: a real
+  /// vehicle is told again even when the node's arming did not change (it may have disarmed
+  /// on its own side). The sim has nothing to tell beyond apply().
+  virtual void request_arm(bool /*armed*/) {}
   /// Moves the vehicle on by dt_s of its own time (a simulator integrates; a real vehicle
   /// exchanges its messages and ignores dt_s). now_ns stamps the state that results.
   virtual void advance(double dt_s, int64_t now_ns) = 0;

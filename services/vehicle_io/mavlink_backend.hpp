@@ -55,6 +55,7 @@ class MavlinkBackend final : public Backend {
 
   std::string_view name() const override { return "mavlink"; }
   void apply(const Setpoint& sp, bool armed) override;
+  void request_arm(bool armed) override { session_.request_arm(armed); }
   void advance(double dt_s, int64_t now_ns) override;
   Measurement state() const override { return m_; }
 

@@ -1,5 +1,6 @@
 #include "services/vehicle_io/vehicle_io_node.hpp"
 
+#include "services/vehicle_io/core/sim/arm_requests.hpp"
 #include "services/vehicle_io/truth_msg.hpp"
 
 #include <sys/resource.h>
@@ -30,6 +31,11 @@ using Image = cohelm_camera_CameraImage;
 using Feedback = cohelm_camera_CameraFeedback;
 using PathMap = cohelm_mission_PathMap;
 using TrialEvent = cohelm_mission_TrialEvent;
+using Input = cohelm_input_OperatorInput;
+
+static_assert(static_cast<int>(sim::ArmRequest::kNone) == cohelm_input_ARM_REQUEST_NONE);
+static_assert(static_cast<int>(sim::ArmRequest::kArm) == cohelm_input_ARM_REQUEST_ARM);
+static_assert(static_cast<int>(sim::ArmRequest::kDisarm) == cohelm_input_ARM_REQUEST_DISARM);
 
 // Bounds of the sequences in idl/mission.idl (PathMap).
 constexpr std::size_t kMaxSegments = 64;
@@ -81,6 +87,9 @@ class Node {
         cmd_(ctx.participant(), cfg.topics.control_command, profile_of(dds::topics::kControlCommand),
              cfg.qos),
         events_(ctx.participant(), cfg.topics.trial_event, profile_of(dds::topics::kTrialEvent), cfg.qos),
+        // The pilot's arm / disarm requests; several samples may come between two steps.
+        input_(ctx.participant(), cfg.topics.operator_input, profile_of(dds::topics::kOperatorInput), cfg.qos,
+               true, 16),
         state_w_(ctx.participant(), cfg.topics.vehicle_state, profile_of(dds::topics::kVehicleState),
                  cfg.qos),
         mission_w_(ctx.participant(), cfg.topics.mission_path, profile_of(dds::topics::kMissionPath),
@@ -126,6 +135,7 @@ class Node {
       last_s = now_s;
 
       take_trial_events();
+      take_arm_requests();
       take_commands(now_s);
       update_writer_alive();
       const sim::GateOutput g = gate_.update(now_s);
@@ -227,6 +237,31 @@ class Node {
         ctx_.log().warn("trial {} start: backend {} cannot move the vehicle; at rest until fresh commands",
                         e.trial_index, be_.name());
       }
+    });
+  }
+
+  // The pilot's requests arm or disarm the gate (the sim's thrusters follow it through
+  // apply(); a real vehicle is also told through request_arm()).
+  void take_arm_requests() {
+    input_.take_each([&](const Input& m, const dds_sample_info_t& info) {
+      const sim::ArmAction a = arm_requests_.on_sample(
+          {info.publication_handle, static_cast<int>(m.arm_request), m.arm_request_count, m.device_ok});
+      switch (a) {
+        case sim::ArmAction::kNone:
+          return;
+        case sim::ArmAction::kRefused:
+          ctx_.log().warn("operator/input: ARM request {} refused: the pilot's input device is not ok",
+                          m.arm_request_count);
+          return;
+        case sim::ArmAction::kArm:
+        case sim::ArmAction::kDisarm:
+          break;
+      }
+      const bool arm = a == sim::ArmAction::kArm;
+      ctx_.log().warn("operator/input: the pilot asks to {} (request {}); was {}", arm ? "ARM" : "DISARM",
+                      m.arm_request_count, gate_.armed() ? "armed" : "disarmed");
+      gate_.set_armed(arm);
+      be_.request_arm(arm);
     });
   }
 
@@ -446,6 +481,8 @@ class Node {
   sim::CommandGate gate_;
   dds::Reader<Command> cmd_;
   dds::Reader<TrialEvent> events_;
+  dds::Reader<Input> input_;
+  sim::ArmRequests arm_requests_;
   dds::Writer<State> state_w_;
   dds::Writer<PathMap> mission_w_;
   std::unique_ptr<dds::Writer<Truth>> truth_w_;

@@ -13,6 +13,7 @@ cohelm_library(haptic_console_core
     population.cpp
     hud.cpp
     buttons.cpp
+    pilot_actions.cpp
     trial_setup.cpp
   PUBLIC_LIBS cohelm_geometry cohelm_stickmap
   PRIVATE_LIBS fmt::fmt)

@@ -37,7 +37,7 @@ int index_of(const std::string& name, const char* key) {
   const std::optional<PadButton> b = pad_button_from_name(name);
   if (!b)
     throw std::invalid_argument(
-        "buttons: " + std::string(key) + " '" + name +
+        "buttons." + std::string(key) + ": '" + name +
         "' is not an SDL GameController button name (a, b, x, y, back, guide, start, leftstick, rightstick, "
         "leftshoulder, rightshoulder, dpup, dpdown, dpleft, dpright, misc1, paddle1-4, touchpad)");
   return static_cast<int>(*b);
@@ -60,6 +60,7 @@ ButtonLogic::ButtonLogic(const ButtonParams& p) : p_(p) {
   const char* w = "buttons";
   arm_a_ = index_of(p.arm_a, "arm_a");
   arm_b_ = index_of(p.arm_b, "arm_b");
+  disarm_ = index_of(p.disarm, "disarm");
   assist_ = index_of(p.assist_off, "assist_off");
   mode_ = index_of(p.mode_toggle, "mode_toggle");
   marker_ = index_of(p.marker, "marker");
@@ -67,9 +68,13 @@ ButtonLogic::ButtonLogic(const ButtonParams& p) : p_(p) {
   down_ = index_of(p.gain_down, "gain_down");
   require((arm_a_ < 0) == (arm_b_ < 0), w, "arm_a and arm_b both set or both empty");
   require(arm_a_ < 0 || arm_a_ != arm_b_, w, "arm_a and arm_b are two different buttons");
-  for (int other : {assist_, mode_, marker_, up_, down_})
+  for (int other : {disarm_, assist_, mode_, marker_, up_, down_})
     require(other < 0 || (other != arm_a_ && other != arm_b_), w,
             "the arm chord's buttons have no other action");
+  const std::array<int, 6> single{disarm_, assist_, mode_, marker_, up_, down_};
+  for (std::size_t i = 0; i < single.size(); ++i)
+    for (std::size_t j = i + 1; j < single.size(); ++j)
+      require(single[i] < 0 || single[i] != single[j], w, "each button has one action");
   require(in_range(p.debounce_s, 0.0, 0.2), w, "debounce_s in [0, 0.2]");
   require(p.chord_window_s > 0.0 && p.chord_window_s <= 2.0, w, "chord_window_s in (0, 2]");
   require(in_range(p.chord_hold_s, 0.0, 5.0), w, "chord_hold_s in [0, 5]");
@@ -114,6 +119,7 @@ const ButtonOutputs& ButtonLogic::step(double t_s, std::uint32_t pressed) {
   }
 
   out_.assist_off = assist_ >= 0 && b_[static_cast<std::size_t>(assist_)].stable;
+  if (rising(disarm_, before)) ++out_.disarms;
   if (rising(mode_, before)) ++out_.mode_toggles;
   if (rising(marker_, before)) ++out_.markers;
   if (rising(up_, before)) out_.gain_step = std::min(p_.gain_steps, out_.gain_step + 1);

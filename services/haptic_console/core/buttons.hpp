@@ -8,7 +8,7 @@
 //     first) and both held for chord_hold_s -> one arm toggle; another needs a release.
 //     A deliberate act, as QGroundControl asks for arming; one button alone does nothing.
 //   - assist_off: held = the assistance is held off.
-//   - mode_toggle, marker, gain_up, gain_down: one count per press (after debouncing).
+//   - disarm, mode_toggle, marker, gain_up, gain_down: one count per press (after debouncing).
 // The chord's buttons take no other action. Counters only grow, so a reader that sees them
 // change knows how many presses happened (none is lost between samples).
 #pragma once
@@ -56,6 +56,7 @@ struct ButtonParams {
   /// Names of the buttons (SDL GameController names; "" = no button for the action).
   std::string arm_a{"start"};
   std::string arm_b{"back"};
+  std::string disarm{"b"};
   std::string assist_off{"leftshoulder"};
   std::string mode_toggle{"y"};
   std::string marker{"x"};
@@ -77,6 +78,7 @@ struct ButtonParams {
 struct ButtonOutputs {
   bool assist_off{false};        ///< held (debounced)
   std::uint32_t arm_toggles{0};  ///< completed arm chords
+  std::uint32_t disarms{0};      ///< disarm button presses
   std::uint32_t mode_toggles{0};
   std::uint32_t markers{0};
   int gain_step{0};          ///< 1..gain_steps
@@ -107,7 +109,7 @@ class ButtonLogic {
   bool rising(int b, std::uint32_t before) const;
 
   ButtonParams p_;
-  int arm_a_{-1}, arm_b_{-1}, assist_{-1}, mode_{-1}, marker_{-1}, up_{-1}, down_{-1};
+  int arm_a_{-1}, arm_b_{-1}, disarm_{-1}, assist_{-1}, mode_{-1}, marker_{-1}, up_{-1}, down_{-1};
   std::array<Btn, kPadButtons> b_{};
   double last_t_{0.0};
   bool started_{false};

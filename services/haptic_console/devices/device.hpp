@@ -11,6 +11,7 @@
 
 #include "common/geometry/se2.hpp"
 #include "services/haptic_console/core/haptic_controller.hpp"
+#include "services/haptic_console/core/pilot_actions.hpp"
 #include "services/haptic_console/core/sim_operator.hpp"
 
 namespace cohelm::haptic_console {
@@ -32,6 +33,7 @@ struct DeviceInputs {
   std::optional<GuidanceSample> guidance;  ///< latest guidance received, if any
   AssistState assist;                      ///< control's assistance (for the simulated operator)
   std::optional<TruthSample> truth;        ///< latest sim/truth, if any
+  std::optional<bool> vehicle_armed;       ///< vehicle/state's armed, when fresh (the arm chord's meaning)
 };
 
 /// One cycle's result: what operator/input carries, and what the motor did.
@@ -44,10 +46,26 @@ struct DeviceOutputs {
   double hand_force_n{0.0};       ///< the hand's force on the lateral axis (simulated; 0 when unknown), N
   bool assist_off{false};         ///< the assistance-off button is held
   bool device_ok{false};          ///< the device is present and read without error
-  bool armed{true};               ///< the input is live (SDL: after the arm button; sim: always)
-  std::uint32_t mode_toggles{0};  ///< mode-toggle presses since start (SDL button; sim: 0)
-  HapticOutput haptic;            ///< the motor's force and the guidance weight
+  bool armed{true};               ///< the input is live (SDL: after the arm chord; sim: always)
+  std::uint32_t mode_toggles{0};  ///< mode-toggle presses since start (buttons; sim: scripted or 0)
+  // The gamepad's actions (core/pilot_actions.hpp; sim: scripted presses or none).
+  ArmRequest arm_request{ArmRequest::kNone};  ///< newest arming request
+  std::uint32_t arm_requests{0};              ///< arming requests since start
+  std::uint32_t arm_refused{0};               ///< arm chords refused (sticks off centre)
+  std::uint32_t markers{0};                   ///< marker presses since start
+  double speed_gain{1.0};                     ///< speed gain step, (0, 1] (the loop applies it to V)
+  HapticOutput haptic;                        ///< the motor's force and the guidance weight
 };
+
+/// Copies a PadActions cycle into the outputs (the part both devices share).
+inline void put_pad_actions(const PadActionOutputs& a, DeviceOutputs& out) {
+  out.mode_toggles = a.mode_toggles;
+  out.arm_request = a.arm.request;
+  out.arm_requests = a.arm.request_count;
+  out.arm_refused = a.arm.refused;
+  out.markers = a.markers;
+  out.speed_gain = a.speed_gain;
+}
 
 class Device {
  public:

@@ -11,6 +11,7 @@
 
 #include "services/haptic_console/core/param_check.hpp"
 #include "services/haptic_console/devices/mono_clock.hpp"
+#include "services/haptic_console/devices/sdl_pad.hpp"
 
 namespace cohelm::haptic_console {
 
@@ -54,10 +55,19 @@ class SdlJoystick {
     // there is no window whose focus could gate joystick events.
     SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
     SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
-    if (SDL_InitSubSystem(SDL_INIT_JOYSTICK) != 0) {
-      throw std::runtime_error(std::string("SDL joystick subsystem: ") + SDL_GetError());
+    // The GameController subsystem brings up the joystick one with it.
+    if (SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER) != 0) {
+      throw std::runtime_error(std::string("SDL game controller subsystem: ") + SDL_GetError());
     }
     joystick_up_ = true;
+    if (!p_.mapping_file.empty()) {
+      std::string why;
+      const int n = load_pad_mappings(p_.mapping_file, &why);
+      if (n < 0) throw std::runtime_error("sdl.mapping_file: " + why);
+      char msg[120];
+      std::snprintf(msg, sizeof msg, "%d mapping(s) for this platform from the mapping file", n);
+      dev_.emit(SdlEvent::Kind::kMappings, msg);
+    }
     if (SDL_InitSubSystem(SDL_INIT_HAPTIC) == 0) {
       haptic_up_ = true;
     } else {
@@ -69,7 +79,7 @@ class SdlJoystick {
   void shutdown() {
     release();
     if (haptic_up_) SDL_QuitSubSystem(SDL_INIT_HAPTIC);
-    if (joystick_up_) SDL_QuitSubSystem(SDL_INIT_JOYSTICK);
+    if (joystick_up_) SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
     haptic_up_ = joystick_up_ = false;
   }
 
@@ -85,12 +95,6 @@ class SdlJoystick {
         case SDL_JOYDEVICEREMOVED:
           if (js_ != nullptr && e.jdevice.which == id_) lost("unplugged");
           break;
-        case SDL_JOYBUTTONDOWN:
-          if (js_ != nullptr && e.jbutton.which == id_) {
-            if (e.jbutton.button == p_.button_mode_toggle) ++r_.toggle_presses;
-            if (e.jbutton.button == p_.button_arm) ++r_.arm_presses;
-          }
-          break;
         default:
           break;
       }
@@ -101,12 +105,11 @@ class SdlJoystick {
     const double prev_lat = r_.lateral;
     r_.t_s = t_s;
     r_.connected = js_ != nullptr;
+    r_.game_controller = pad_ != nullptr;
     if (js_ != nullptr) {
-      r_.lateral =
-          normalise_axis(SDL_JoystickGetAxis(js_, p_.lateral_axis), p_.lateral_invert, p_.axis_deadband);
-      r_.longitudinal = normalise_axis(SDL_JoystickGetAxis(js_, p_.longitudinal_axis), p_.longitudinal_invert,
-                                       p_.axis_deadband);
-      r_.assist_off = p_.button_assist_off >= 0 && SDL_JoystickGetButton(js_, p_.button_assist_off) != 0;
+      r_.lateral = normalise_axis(axis(p_.lateral_axis), p_.lateral_invert, p_.axis_deadband);
+      r_.longitudinal = normalise_axis(axis(p_.longitudinal_axis), p_.longitudinal_invert, p_.axis_deadband);
+      r_.buttons = buttons();
       const double dt = t_s - prev_t;
       if (fresh_ || !(dt > 0.0)) {
         r_.lateral_rate_1_s = 0.0;
@@ -117,7 +120,7 @@ class SdlJoystick {
       fresh_ = false;
     } else {
       r_.lateral = r_.longitudinal = r_.lateral_rate_1_s = 0.0;
-      r_.assist_off = false;
+      r_.buttons = 0;
     }
     const double us = (mono_now_s() - t0) * 1e6;
     SdlTimings& tm = dev_.timings_;
@@ -147,30 +150,56 @@ class SdlJoystick {
   }
 
  private:
+  Sint16 axis(int a) const {
+    return pad_ != nullptr ? SDL_GameControllerGetAxis(pad_, static_cast<SDL_GameControllerAxis>(a))
+                           : SDL_JoystickGetAxis(js_, a);
+  }
+
+  // Raw joysticks: button i counts as PadButton i.
+  std::uint32_t buttons() const {
+    if (pad_ != nullptr) return pad_buttons(pad_);
+    std::uint32_t m = 0;
+    const int n = std::min(SDL_JoystickNumButtons(js_), static_cast<int>(kPadButtons));
+    for (int b = 0; b < n; ++b)
+      if (SDL_JoystickGetButton(js_, b) != 0) m |= 1u << b;
+    return m;
+  }
+
   void try_open(int index) {
     if (p_.device_index >= 0 && index != p_.device_index) return;
     const char* name = SDL_JoystickNameForIndex(index);
     const std::string n = name != nullptr ? name : "";
     if (!p_.name_contains.empty() && n.find(p_.name_contains) == std::string::npos) return;
-    SDL_Joystick* js = SDL_JoystickOpen(index);
+    SDL_GameController* pad =
+        SDL_IsGameController(index) == SDL_TRUE ? SDL_GameControllerOpen(index) : nullptr;
+    SDL_Joystick* js = pad != nullptr ? SDL_GameControllerGetJoystick(pad) : SDL_JoystickOpen(index);
     if (js == nullptr) {
       dev_.emit(SdlEvent::Kind::kError, SDL_GetError());
+      if (pad != nullptr) SDL_GameControllerClose(pad);
       return;
     }
-    const int axes = SDL_JoystickNumAxes(js);
+    const int axes = pad != nullptr ? static_cast<int>(SDL_CONTROLLER_AXIS_MAX) : SDL_JoystickNumAxes(js);
     if (p_.lateral_axis >= axes || p_.longitudinal_axis >= axes) {
       char msg[120];
       std::snprintf(msg, sizeof msg, "'%s' has %d axes; lateral %d / longitudinal %d not there", n.c_str(),
                     axes, p_.lateral_axis, p_.longitudinal_axis);
       dev_.emit(SdlEvent::Kind::kError, msg);
-      SDL_JoystickClose(js);
+      if (pad != nullptr) {
+        SDL_GameControllerClose(pad);
+      } else {
+        SDL_JoystickClose(js);
+      }
       return;
     }
+    pad_ = pad;
     js_ = js;
     id_ = SDL_JoystickInstanceID(js);
     fresh_ = true;
     dev_.connects_.fetch_add(1, std::memory_order_relaxed);
-    dev_.emit(SdlEvent::Kind::kConnected, n.c_str());
+    char msg[120];
+    std::snprintf(msg, sizeof msg, "%s (%s)", n.c_str(),
+                  pad != nullptr ? "GameController mapping" : "no GameController mapping: raw buttons");
+    dev_.emit(SdlEvent::Kind::kConnected, msg);
     open_force();
   }
 
@@ -222,7 +251,12 @@ class SdlJoystick {
 
   void release() {
     release_force();
-    if (js_ != nullptr) SDL_JoystickClose(js_);
+    if (pad_ != nullptr) {
+      SDL_GameControllerClose(pad_);  // closes its joystick
+    } else if (js_ != nullptr) {
+      SDL_JoystickClose(js_);
+    }
+    pad_ = nullptr;
     js_ = nullptr;
     id_ = -1;
   }
@@ -238,6 +272,7 @@ class SdlJoystick {
   bool joystick_up_{false};
   bool haptic_up_{false};
   std::string haptic_error_;
+  SDL_GameController* pad_{nullptr};  // set when opened through a mapping; owns js_ then
   SDL_Joystick* js_{nullptr};
   SDL_JoystickID id_{-1};
   SDL_Haptic* haptic_{nullptr};
@@ -249,17 +284,14 @@ class SdlJoystick {
 };
 
 SdlDevice::SdlDevice(const SdlParams& p, const HapticParams& haptic, const SpeedMapParams& speed,
-                     const YawMapParams& yaw)
-    : p_(p), haptic_(haptic), speed_(speed), yaw_(yaw) {
+                     const YawMapParams& yaw, const ButtonParams& buttons)
+    : p_(p), haptic_(haptic), speed_(speed), yaw_(yaw), actions_(buttons, PilotArmParams{p.require_arm}) {
   const char* w = "sdl";
   require(p.device_index >= -1 && p.device_index <= 63, w, "device_index in [-1, 63]");
   require(p.lateral_axis >= 0 && p.lateral_axis <= 15, w, "lateral_axis in [0, 15]");
   require(p.longitudinal_axis >= 0 && p.longitudinal_axis <= 15, w, "longitudinal_axis in [0, 15]");
   require(p.lateral_axis != p.longitudinal_axis, w, "lateral_axis and longitudinal_axis differ");
   require(p.axis_deadband >= 0.0 && p.axis_deadband < 0.5, w, "axis_deadband in [0, 0.5)");
-  require(p.button_assist_off >= -1 && p.button_assist_off <= 31, w, "button_assist_off in [-1, 31]");
-  require(p.button_mode_toggle >= -1 && p.button_mode_toggle <= 31, w, "button_mode_toggle in [-1, 31]");
-  require(p.button_arm >= -1 && p.button_arm <= 31, w, "button_arm in [-1, 31]");
   require(p.arm_centre_max > 0.0 && p.arm_centre_max <= 1.0, w, "arm_centre_max in (0, 1]");
   require(p.force_max_n > 0.0 && p.force_max_n <= 50.0, w, "force_max_n in (0, 50]");
   require(in_range(p.io_rate_hz, 100.0, 2000.0), w, "io_rate_hz in [100, 2000]");
@@ -334,8 +366,6 @@ void SdlDevice::stop() {
     joy_->set_force(0.0);
     joy_.reset();
   }
-  armed_ = false;
-  was_connected_ = false;
 }
 
 DeviceOutputs SdlDevice::step(const DeviceInputs& in) {
@@ -349,27 +379,15 @@ DeviceOutputs SdlDevice::step(const DeviceInputs& in) {
     if (!(r.t_s >= 0.0) || in.t_s - r.t_s > p_.reading_timeout_s) r.connected = false;
   }
 
-  if (!r.connected || !was_connected_) {
-    armed_ = r.connected && !p_.require_arm;
-    arm_seen_ = r.arm_presses;
-  }
-  was_connected_ = r.connected;
-  if (r.connected && r.arm_presses != arm_seen_) {
-    arm_seen_ = r.arm_presses;
-    if (armed_) {
-      armed_ = false;
-    } else if (std::abs(r.lateral) <= p_.arm_centre_max && std::abs(r.longitudinal) <= p_.arm_centre_max) {
-      armed_ = true;
-    } else {
-      arm_refused_.fetch_add(1, std::memory_order_relaxed);
-    }
-  }
-  if (!p_.require_arm) armed_ = r.connected;
+  const bool centred =
+      std::abs(r.lateral) <= p_.arm_centre_max && std::abs(r.longitudinal) <= p_.arm_centre_max;
+  const PadActionOutputs a = actions_.step(in.t_s, r.buttons, r.connected, centred, in.vehicle_armed);
+  const bool armed = a.arm.input_armed;
 
   const double phi_max = yaw_.params().phi_max_rad;
   const StickState stick{r.lateral * phi_max, r.lateral_rate_1_s * phi_max, 0};
   DeviceOutputs out;
-  out.haptic = haptic_.step(in.t_s, in.dt_s, armed_ ? in.guidance : kNoGuidance, stick, r.connected);
+  out.haptic = haptic_.step(in.t_s, in.dt_s, armed ? in.guidance : kNoGuidance, stick, r.connected);
   double level = r.connected ? out.haptic.motor_force_n / p_.force_max_n : 0.0;
   if (p_.force_invert) level = -level;
   if (!p_.io_thread && joy_ != nullptr) {  // joy_ belongs to the SDL thread otherwise
@@ -379,15 +397,15 @@ DeviceOutputs SdlDevice::step(const DeviceInputs& in) {
   }
 
   out.device_ok = r.connected;
-  out.armed = armed_;
-  out.mode_toggles = r.toggle_presses;
-  if (r.connected && armed_) {
+  out.armed = armed;
+  put_pad_actions(a, out);
+  if (r.connected && armed) {
     out.stick_x = std::clamp(r.longitudinal, -1.0, 1.0);
     out.speed_m_s = speed_.speed(out.stick_x);
     out.phi_y_rad = stick.phi_rad;
     out.phi_rate_rad_s = stick.rate_rad_s;
     out.omega_d_rad_s = yaw_.omega(stick.phi_rad);
-    out.assist_off = r.assist_off;
+    out.assist_off = a.assist_off;
   }
   return out;
 }

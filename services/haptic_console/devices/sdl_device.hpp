@@ -1,6 +1,11 @@
 // A real joystick or gamepad through SDL2: the lateral axis is the stick angle phi_y (its
-// full deflection = the yaw map's travel phi_max), the longitudinal axis is stick_x, and
-// buttons give assist-off (held), mode toggle (each press) and arm (each press). The
+// full deflection = the yaw map's travel phi_max), the longitudinal axis is stick_x. A device
+// SDL has a GameController mapping for (its built-in database, or sdl.mapping_file) is opened
+// as a GameController: axes and buttons by SDL's names (axis 0 = leftx, 1 = lefty, ...;
+// buttons as core/buttons.hpp names them), the same on every pad; any other joystick is read
+// raw (axis i, button i as PadButton i). The pressed set runs ButtonLogic and PilotArm
+// (core/pilot_actions.hpp) on the loop thread: assist-off (held), mode toggle, marker, speed
+// gain steps, the arm chord and the disarm button. The
 // guidance force is rendered with SDL's haptic API: one SDL_HAPTIC_CONSTANT effect, its
 // level set from HapticController's motor force over the device's force at full level
 // (SdlParams::force_max_n), updated whenever that level changes.
@@ -11,8 +16,9 @@
 // wired the other way is fixed with force_invert.
 //
 // Arming: with require_arm the input is held at zero (stick_x 0, phi_y 0, no assist-off,
-// centring force only) after start and after every re-plug until the arm button is pressed
-// with both axes near the centre; another press disarms. A device without force feedback
+// centring force only) after start and after every re-plug until the arm chord is held with
+// both axes near the centre (which also asks the vehicle to arm); the chord while the
+// vehicle is armed, or the disarm button, disarms both. A device without force feedback
 // runs as a plain joystick (one kNoForceFeedback event per connection). Unplugging it
 // (SDL_JOYDEVICEREMOVED) zeroes the input with device_ok = false (control's dead man),
 // releases the force and waits for a device to be plugged in again.
@@ -30,7 +36,9 @@
 #include <string>
 #include <thread>
 
+#include "services/haptic_console/core/buttons.hpp"
 #include "services/haptic_console/core/haptic_controller.hpp"
+#include "services/haptic_console/core/pilot_actions.hpp"
 #include "services/haptic_console/core/speed_map.hpp"
 #include "services/haptic_console/core/yaw_map.hpp"
 #include "services/haptic_console/devices/device.hpp"
@@ -56,12 +64,10 @@ struct SdlParams {
   /// Dead band of both axes around the centre, as a share of full deflection (the output
   /// is rescaled so it stays continuous); default 0.02, range [0, 0.5), 1.
   double axis_deadband{0.02};
-  /// Button held to switch the assistance off; default 0, range [-1, 31] (-1: none).
-  int button_assist_off{0};
-  /// Button whose presses toggle the requested mode MC <-> CC; default 1, range [-1, 31].
-  int button_mode_toggle{1};
-  /// Button whose presses arm / disarm the input; default 2, range [-1, 31].
-  int button_arm{2};
+  /// SDL GameController mapping file (the format of SDL's gamecontrollerdb.txt) loaded
+  /// before any device is opened; default "" (SDL's built-in mappings only). A file that
+  /// cannot be read or holds no valid mapping fails start().
+  std::string mapping_file{};
   /// Input held at zero until armed (see above); default true.
   bool require_arm{true};
   /// Both axes within this share of full deflection to arm; default 0.1, range (0, 1], 1.
@@ -85,7 +91,14 @@ struct SdlParams {
 
 /// What the SDL side reports to the DDS thread, for its log.
 struct SdlEvent {
-  enum class Kind : std::uint8_t { kConnected, kRemoved, kForceFeedback, kNoForceFeedback, kError };
+  enum class Kind : std::uint8_t {
+    kConnected,
+    kRemoved,
+    kForceFeedback,
+    kNoForceFeedback,
+    kMappings,
+    kError
+  };
   Kind kind{Kind::kError};
   char text[120]{};  ///< device name, reason or SDL error, NUL-terminated
 };
@@ -107,9 +120,8 @@ struct SdlReading {
   double lateral{0.0};           ///< -1..1, > 0 left
   double lateral_rate_1_s{0.0};  ///< filtered rate of `lateral`, 1/s
   double longitudinal{0.0};      ///< -1..1, > 0 forward
-  bool assist_off{false};        ///< held
-  std::uint32_t toggle_presses{0};
-  std::uint32_t arm_presses{0};
+  std::uint32_t buttons{0};      ///< pressed set, bit i = PadButton i
+  bool game_controller{false};   ///< opened through a GameController mapping
 };
 
 class SdlJoystick;
@@ -118,7 +130,7 @@ class SdlDevice : public Device {
  public:
   /// Throws std::invalid_argument when a parameter is out of range.
   SdlDevice(const SdlParams& p, const HapticParams& haptic, const SpeedMapParams& speed,
-            const YawMapParams& yaw);
+            const YawMapParams& yaw, const ButtonParams& buttons = {});
   ~SdlDevice() override;
   SdlDevice(const SdlDevice&) = delete;
   SdlDevice& operator=(const SdlDevice&) = delete;
@@ -133,7 +145,6 @@ class SdlDevice : public Device {
   bool pop_event(SdlEvent& e) { return events_.pop(e); }
   /// Any thread.
   const SdlTimings& timings() const { return timings_; }
-  std::uint32_t arm_refused() const { return arm_refused_.load(std::memory_order_relaxed); }
   std::uint32_t no_force_feedback() const { return no_ff_.load(std::memory_order_relaxed); }
   std::uint32_t connects() const { return connects_.load(std::memory_order_relaxed); }
   std::uint32_t removals() const { return removals_.load(std::memory_order_relaxed); }
@@ -150,7 +161,6 @@ class SdlDevice : public Device {
   YawMap yaw_;
   SpscRing<SdlEvent, 32> events_;
   SdlTimings timings_;
-  std::atomic<std::uint32_t> arm_refused_{0};
   std::atomic<std::uint32_t> no_ff_{0};
   std::atomic<std::uint32_t> connects_{0};
   std::atomic<std::uint32_t> removals_{0};
@@ -165,9 +175,7 @@ class SdlDevice : public Device {
   std::string io_error_;          // set before io_state_ = -1
 
   // loop-side state
-  bool armed_{false};
-  bool was_connected_{false};
-  std::uint32_t arm_seen_{0};
+  PadActions actions_;
 };
 
 }  // namespace cohelm::haptic_console

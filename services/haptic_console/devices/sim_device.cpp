@@ -2,7 +2,8 @@
 
 namespace cohelm::haptic_console {
 
-SimDevice::SimDevice(const ConsoleParams& console, const SimDeviceParams& p) : console_(console), p_(p) {}
+SimDevice::SimDevice(const ConsoleParams& console, const SimDeviceParams& p, const ButtonParams& buttons)
+    : console_(console), p_(p), actions_(buttons, PilotArmParams{false}) {}
 
 SimDevice::~SimDevice() { delete current_; }
 
@@ -14,6 +15,10 @@ DeviceOutputs SimDevice::step(const DeviceInputs& in) {
     console_.stick_model().reset({});
     generation_.store(next->generation, std::memory_order_relaxed);
   }
+
+  if (script_t0_s_ < 0.0) script_t0_s_ = in.t_s;
+  const std::uint32_t pressed = scripted_buttons(p_.button_script, in.t_s - script_t0_s_);
+  const PadActionOutputs a = actions_.step(in.t_s, pressed, true, true, in.vehicle_armed);
 
   ConsoleInputs ci;
   ci.t_s = in.t_s;
@@ -43,6 +48,7 @@ DeviceOutputs SimDevice::step(const DeviceInputs& in) {
     }
   }
 
+  ci.assist_off = ci.assist_off || a.assist_off;
   const ConsoleOutputs co = console_.step(in.dt_s, ci);
   DeviceOutputs out;
   out.stick_x = co.stick_x;
@@ -54,6 +60,7 @@ DeviceOutputs SimDevice::step(const DeviceInputs& in) {
   out.assist_off = co.assist_off;
   out.device_ok = co.device_ok;
   out.armed = true;
+  put_pad_actions(a, out);
   out.haptic = co.haptic;
   return out;
 }

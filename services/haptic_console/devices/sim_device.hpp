@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "services/haptic_console/core/console.hpp"
 #include "services/haptic_console/core/sim_operator.hpp"
@@ -32,6 +33,10 @@ struct SimDeviceParams {
   /// sim/truth older than this: the operator lets go of the stick (it cannot see); default
   /// 0.2, range [0.01, 5], s (sim/truth comes at 100 Hz).
   double truth_timeout_s{0.2};
+  /// Scripted button presses (core/pilot_actions.hpp), times from the first cycle; they run
+  /// through the same ButtonLogic and PilotArm as a gamepad's (input always armed), so a test or
+  /// demo drives the arm chord, disarm, markers, gain and assist-off without a pad. Default none.
+  std::vector<ScriptedPress> button_script{};
 };
 
 /// A simulated participant ready to run: its operator (world and parameters inside) and the
@@ -54,7 +59,7 @@ struct RecognitionEvent {
 class SimDevice : public Device {
  public:
   /// Throws std::invalid_argument when a console parameter is out of range.
-  SimDevice(const ConsoleParams& console, const SimDeviceParams& p);
+  SimDevice(const ConsoleParams& console, const SimDeviceParams& p, const ButtonParams& buttons = {});
   ~SimDevice() override;
   SimDevice(const SimDevice&) = delete;
   SimDevice& operator=(const SimDevice&) = delete;
@@ -83,6 +88,8 @@ class SimDevice : public Device {
   SimParticipant* current_{nullptr};  // owned; replaced through handoff_
   std::size_t reported_{0};           // recognitions of current_ already pushed
   std::atomic<std::uint32_t> generation_{0};
+  PadActions actions_;
+  double script_t0_s_{-1.0};  // time of the first cycle (< 0: none yet)
 };
 
 }  // namespace cohelm::haptic_console

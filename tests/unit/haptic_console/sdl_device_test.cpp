@@ -43,7 +43,8 @@ namespace {
 
 constexpr Sint16 kAxisMax = 32767;
 
-// A virtual joystick with 4 axes and 4 buttons, as the test's own handle on it.
+// A virtual gamepad (SDL maps it by itself: axis i and button i are GameController axis i and
+// button i), as the test's own handle on it.
 class VirtualStick {
  public:
   VirtualStick() {
@@ -52,7 +53,7 @@ class VirtualStick {
     d.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
     d.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
     d.naxes = 4;
-    d.nbuttons = 4;
+    d.nbuttons = SDL_CONTROLLER_BUTTON_MAX;
     d.name = "cohelm virtual stick";
     index_ = SDL_JoystickAttachVirtualEx(&d);
     js_ = index_ >= 0 ? SDL_JoystickOpen(index_) : nullptr;
@@ -61,6 +62,7 @@ class VirtualStick {
   bool ok() const { return js_ != nullptr; }
   void axis(int a, Sint16 v) { SDL_JoystickSetVirtualAxis(js_, a, v); }
   void button(int b, bool down) { SDL_JoystickSetVirtualButton(js_, b, down ? 1 : 0); }
+  void button(PadButton b, bool down) { button(static_cast<int>(b), down); }
   void detach() {
     if (js_ == nullptr) return;
     SDL_JoystickClose(js_);
@@ -106,6 +108,20 @@ struct Clock {
   }
 };
 
+// Holds `buttons` for hold_s of 1 ms cycles, then releases them for 50 ms (past the debounce).
+template <class Step>
+DeviceOutputs press(VirtualStick& vs, std::initializer_list<PadButton> buttons, Step step,
+                    double hold_s = 0.05) {
+  for (PadButton b : buttons) vs.button(b, true);
+  for (int i = 0; i < static_cast<int>(hold_s * 1000.0); ++i) step();
+  for (PadButton b : buttons) vs.button(b, false);
+  DeviceOutputs o;
+  for (int i = 0; i < 50; ++i) o = step();
+  return o;
+}
+// The default arm chord (start + back held 0.5 s).
+const std::initializer_list<PadButton> kChord{PadButton::kStart, PadButton::kBack};
+
 std::vector<SdlEvent::Kind> drain_events(SdlDevice& d) {
   std::vector<SdlEvent::Kind> out;
   SdlEvent e;
@@ -135,22 +151,25 @@ TEST(SdlDevice, AxesAndButtonsArriveMappedAfterArming) {
   EXPECT_EQ(o.stick_x, 0.0);
   EXPECT_EQ(o.speed_m_s, 0.0);
 
-  // Arm with the stick centred.
+  // Arm with the stick centred: the chord, which also asks the vehicle to arm.
   vs.axis(0, 0);
   vs.axis(1, 0);
-  vs.button(2, true);
-  dev.step(clk.next());
-  vs.button(2, false);
-  o = dev.step(clk.next());
+  const auto step = [&] { return dev.step(clk.next()); };
+  o = press(vs, kChord, step, 0.3);
+  EXPECT_FALSE(o.armed) << "the chord held 0.3 s of 0.5 s does nothing";
+  EXPECT_EQ(o.arm_requests, 0u);
+  o = press(vs, kChord, step, 0.6);
   EXPECT_TRUE(o.armed);
-  EXPECT_EQ(dev.arm_refused(), 0u);
+  EXPECT_EQ(o.arm_refused, 0u);
+  EXPECT_EQ(o.arm_request, ArmRequest::kArm);
+  EXPECT_EQ(o.arm_requests, 1u);
 
   // SDL axis 0 < 0 is LEFT: phi_y > 0. Half deflection through the 2 % dead band:
   // (16383/32767 - 0.02) / 0.98 of the 0.35 rad travel.
   vs.axis(0, -16383);
-  vs.axis(1, -kAxisMax);  // full forward
-  vs.button(0, true);     // assist-off held
-  o = dev.step(clk.next());
+  vs.axis(1, -kAxisMax);                      // full forward
+  vs.button(PadButton::kLeftShoulder, true);  // assist-off held
+  for (int i = 0; i < 30; ++i) o = dev.step(clk.next());
   const double lat = (16383.0 / 32767.0 - 0.02) / 0.98;
   EXPECT_NEAR(o.phi_y_rad, lat * 0.35, 1e-9);
   EXPECT_NEAR(o.stick_x, 1.0, 1e-12);
@@ -160,8 +179,8 @@ TEST(SdlDevice, AxesAndButtonsArriveMappedAfterArming) {
   // Right and back: phi_y < 0, reverse speed.
   vs.axis(0, kAxisMax);
   vs.axis(1, kAxisMax);
-  vs.button(0, false);
-  o = dev.step(clk.next());
+  vs.button(PadButton::kLeftShoulder, false);
+  for (int i = 0; i < 30; ++i) o = dev.step(clk.next());
   EXPECT_NEAR(o.phi_y_rad, -0.35, 1e-9);
   EXPECT_NEAR(o.speed_m_s, -0.15, 1e-12) << "full back = -v_reverse_max";
   EXPECT_FALSE(o.assist_off);
@@ -170,39 +189,57 @@ TEST(SdlDevice, AxesAndButtonsArriveMappedAfterArming) {
   o = dev.step(clk.next());
   EXPECT_EQ(o.phi_y_rad, 0.0);
 
-  // Mode toggle: each press counts once.
-  for (int i = 0; i < 3; ++i) {
-    vs.button(1, true);
-    dev.step(clk.next());
-    vs.button(1, false);
-    o = dev.step(clk.next());
-  }
+  // Mode toggle, marker: each press counts once; a bounce shorter than the debounce not at all.
+  for (int i = 0; i < 3; ++i) o = press(vs, {PadButton::kY}, step);
   EXPECT_EQ(o.mode_toggles, 3u);
+  o = press(vs, {PadButton::kX}, step);
+  o = press(vs, {PadButton::kX}, step, 0.005);
+  EXPECT_EQ(o.markers, 1u) << "5 ms bounce ignored";
+  // Speed gain: down two steps of five, V scaled by the loop (here the device's own 1.0 -> 0.6).
+  press(vs, {PadButton::kDpadDown}, step);
+  o = press(vs, {PadButton::kDpadDown}, step);
+  EXPECT_NEAR(o.speed_gain, 0.6, 1e-12);
+  o = press(vs, {PadButton::kDpadUp}, step);
+  EXPECT_NEAR(o.speed_gain, 0.8, 1e-12);
+  // The disarm button: one press, whatever the sticks say; input and vehicle disarmed.
+  vs.axis(1, -kAxisMax);
+  o = press(vs, {PadButton::kB}, step);
+  EXPECT_FALSE(o.armed);
+  EXPECT_EQ(o.arm_request, ArmRequest::kDisarm);
+  EXPECT_EQ(o.arm_requests, 2u);
+  EXPECT_EQ(o.stick_x, 0.0);
   dev.stop();
 }
 
-TEST(SdlDevice, ArmIsRefusedOffCentreAndASecondPressDisarms) {
+TEST(SdlDevice, TheChordIsRefusedOffCentreAndDisarmsAnArmedVehicle) {
   SdlSubsystem sdl;
   ASSERT_TRUE(sdl.ok());
   SdlDevice dev(inline_params(), HapticParams{}, SpeedMapParams{}, YawMapParams{});
   dev.start();
   VirtualStick vs;
   Clock clk;
-  dev.step(clk.next());
-  vs.axis(1, -kAxisMax / 2);  // half forward: not centred
-  auto press = [&](int b) {
-    vs.button(b, true);
-    dev.step(clk.next());
-    vs.button(b, false);
-    return dev.step(clk.next());
+  std::optional<bool> vehicle_armed = false;
+  const auto step = [&] {
+    DeviceInputs in = clk.next();
+    in.vehicle_armed = vehicle_armed;
+    return dev.step(in);
   };
-  EXPECT_FALSE(press(2).armed);
-  EXPECT_EQ(dev.arm_refused(), 1u);
+  step();
+  vs.axis(1, -kAxisMax / 2);  // half forward: not centred
+  DeviceOutputs o = press(vs, kChord, step, 0.6);
+  EXPECT_FALSE(o.armed);
+  EXPECT_EQ(o.arm_refused, 1u);
+  EXPECT_EQ(o.arm_requests, 0u) << "a refused chord asks nothing";
   vs.axis(1, 0);
-  EXPECT_TRUE(press(2).armed);
+  o = press(vs, kChord, step, 0.6);
+  EXPECT_TRUE(o.armed);
+  EXPECT_EQ(o.arm_request, ArmRequest::kArm);
+  vehicle_armed = true;  // vehicle/state says so
   vs.axis(1, -kAxisMax / 2);
-  DeviceOutputs o = press(2);
-  EXPECT_FALSE(o.armed) << "a second press disarms";
+  o = press(vs, kChord, step, 0.6);
+  EXPECT_FALSE(o.armed) << "the chord on an armed vehicle disarms, sticks anywhere";
+  EXPECT_EQ(o.arm_request, ArmRequest::kDisarm);
+  EXPECT_EQ(o.arm_requests, 2u);
   EXPECT_EQ(o.stick_x, 0.0);
   dev.stop();
 }
@@ -245,13 +282,12 @@ TEST(SdlDevice, UnpluggingZeroesTheInputAndReplugWaitsForArming) {
   Clock clk;
   auto vs = std::make_unique<VirtualStick>();
   dev.step(clk.next());
-  vs->button(2, true);
-  dev.step(clk.next());
-  vs->button(2, false);
-  dev.step(clk.next());
+  press(
+      *vs, kChord, [&] { return dev.step(clk.next()); }, 0.6);
   vs->axis(0, -kAxisMax);
   vs->axis(1, -kAxisMax);
-  vs->button(0, true);
+  vs->button(PadButton::kLeftShoulder, true);
+  for (int i = 0; i < 30; ++i) dev.step(clk.next());
   DeviceInputs in = clk.next();
   in.guidance = GuidanceSample{in.t_s, -0.2, 4.0, 0.1, true, 1.0};
   DeviceOutputs o = dev.step(in);
@@ -376,18 +412,19 @@ TEST(ConsoleLoop, ModeRequestFollowsDefaultTrialAndTheModeButton) {
   double t = 0.0;
   auto cyc = [&] { return loop.cycle(t += 1e-3, 1e-3, in); };
   EXPECT_EQ(cyc().mode_request, ModeRequest::kMc);
-  vs.button(1, true);
-  cyc();
-  vs.button(1, false);
-  EXPECT_EQ(cyc().mode_request, ModeRequest::kCc) << "one press toggles";
+  auto toggle = [&] {
+    vs.button(PadButton::kY, true);
+    for (int i = 0; i < 30; ++i) cyc();
+    vs.button(PadButton::kY, false);
+    for (int i = 0; i < 30; ++i) cyc();
+    return cyc();
+  };
+  EXPECT_EQ(toggle().mode_request, ModeRequest::kCc) << "one press toggles";
   in.trial_seq = 1;
   in.trial_mode = ModeRequest::kMc;
   EXPECT_EQ(cyc().mode_request, ModeRequest::kMc) << "a trial sets the mode";
   EXPECT_EQ(cyc().mode_request, ModeRequest::kMc) << "... once, not every cycle";
-  vs.button(1, true);
-  cyc();
-  vs.button(1, false);
-  EXPECT_EQ(cyc().mode_request, ModeRequest::kCc) << "the button still works after the trial";
+  EXPECT_EQ(toggle().mode_request, ModeRequest::kCc) << "the button still works after the trial";
   dev.stop();
 }
 
@@ -455,6 +492,68 @@ TEST(ConsoleLoop, TheHandlessSimStickSettlesAtTheGuidanceAndCentresWhenItGoesSta
   const double before = o.dev.phi_y_rad;
   o = loop.cycle(t += 5.0, 5.0, in);
   EXPECT_NEAR(o.dev.phi_y_rad, before, 1e-3);
+}
+
+}  // namespace
+}  // namespace cohelm::haptic_console
+
+namespace cohelm::haptic_console {
+namespace {
+
+// The sim device's scripted buttons through the same logic as a pad's, and the loop around
+// it: the chord's meaning follows vehicle/state, the gain scales V, markers count.
+TEST(ConsoleLoop, ScriptedButtonsGiveArmRequestsByTheVehicleStateMarkersAndTheGain) {
+  SimDeviceParams sp;
+  sp.operator_enabled = false;
+  sp.fixed_stick_x = 1.0;  // full forward: 0.3 m/s
+  std::string why;
+  const auto script = parse_button_script(
+      "0.1 start+back 0.6; 1.0 start+back 0.6; 2.0 x 0.05; 2.2 x 0.05; 2.4 dpdown 0.05; 3.0 b 0.05", &why);
+  ASSERT_TRUE(script) << why;
+  sp.button_script = *script;
+  SimDevice dev(ConsoleParams{}, sp);
+  ConsoleLoop loop(dev, LoopParams{});
+  LoopInbox in;
+  double t = 0.0;
+  LoopOutbox o;
+  auto run_to = [&](double end_s, std::optional<bool> armed) {
+    while (t < end_s) {
+      t += 1e-3;
+      if (armed) in.vehicle = VehicleArmSample{t, *armed};
+      o = loop.cycle(t, 1e-3, in);
+    }
+  };
+  run_to(0.9, false);  // the vehicle reports disarmed: the chord arms
+  EXPECT_EQ(o.dev.arm_request, ArmRequest::kArm);
+  EXPECT_EQ(o.dev.arm_requests, 1u);
+  EXPECT_NEAR(o.dev.speed_m_s, 0.3, 1e-9);
+  run_to(1.9, true);  // now armed: the same chord disarms
+  EXPECT_EQ(o.dev.arm_request, ArmRequest::kDisarm);
+  EXPECT_EQ(o.dev.arm_requests, 2u);
+  run_to(2.9, true);
+  EXPECT_EQ(o.dev.markers, 2u);
+  EXPECT_NEAR(o.dev.speed_gain, 0.8, 1e-12);
+  EXPECT_NEAR(o.dev.speed_m_s, 0.8 * 0.3, 1e-9) << "the loop applies the gain to V";
+  EXPECT_NEAR(o.dev.stick_x, 1.0, 1e-12) << "the stick itself is not scaled";
+  run_to(3.5, true);
+  EXPECT_EQ(o.dev.arm_request, ArmRequest::kDisarm);
+  EXPECT_EQ(o.dev.arm_requests, 3u) << "the disarm button: a new request even when it repeats";
+  // vehicle/state gone stale (> loop.vehicle_state_timeout_s): unknown, a chord would arm.
+  EXPECT_FALSE(parse_button_script("1 start+nope 0.5", &why));
+  EXPECT_NE(why.find("nope"), std::string::npos) << why;
+}
+
+TEST(SdlDevice, AMappingFileSDLCannotReadFailsTheStart) {
+  SdlParams p = inline_params();
+  p.mapping_file = "/nonexistent/cohelm_pad_mappings.txt";
+  SdlDevice dev(p, HapticParams{}, SpeedMapParams{}, YawMapParams{});
+  try {
+    dev.start();
+    FAIL() << "started with a missing mapping file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("sdl.mapping_file"), std::string::npos) << e.what();
+  }
+  dev.stop();
 }
 
 }  // namespace

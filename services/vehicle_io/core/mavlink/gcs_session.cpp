@@ -1,5 +1,6 @@
 #include "services/vehicle_io/core/mavlink/gcs_session.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -26,6 +27,15 @@ void GcsSession::set_arm_wanted(bool armed) {
   if (armed == arm_wanted_) return;
   arm_wanted_ = armed;
   if (link_up_) enqueue(kCmdComponentArmDisarm, {armed ? 1.0f : 0.0f, 0, 0, 0, 0, 0, 0});
+}
+
+void GcsSession::request_arm(bool armed) {
+  arm_wanted_ = armed;
+  disarm_on_connect_ = !armed;
+  if (!link_up_) return;
+  std::erase_if(queue_, [](const Pending& q) { return q.cmd.command == kCmdComponentArmDisarm; });
+  enqueue(kCmdComponentArmDisarm, {armed ? 1.0f : 0.0f, 0, 0, 0, 0, 0, 0});
+  if (!armed) std::rotate(queue_.begin(), queue_.end() - 1, queue_.end());  // first in line
 }
 
 CommandLong GcsSession::interval_command(std::uint32_t msgid, double hz) const {
@@ -60,6 +70,8 @@ void GcsSession::on_connect() {
   // Arm on the first connection only: a vehicle that disarmed while the link was down (its
   // GCS or pilot failsafe) stays disarmed until the operator asks again.
   if (arm_wanted_ && !v_.armed && !ever_connected_) enqueue(kCmdComponentArmDisarm, {1.0f, 0, 0, 0, 0, 0, 0});
+  // The pilot asked to disarm while the link was down: a vehicle that is still armed is told.
+  if (disarm_on_connect_ && v_.armed) enqueue(kCmdComponentArmDisarm, {0.0f, 0, 0, 0, 0, 0, 0});
   ever_connected_ = true;
 }
 

@@ -92,6 +92,12 @@ class GcsSession {
   void set_sticks(const ManualControl& m);
   /// The arming wish; a change sends ARM / DISARM (once connected).
   void set_arm_wanted(bool armed);
+  /// The pilot's explicit request: sets the wish and sends ARM / DISARM even when the wish
+  /// did not change (the vehicle may have disarmed on its own side), replacing an ARM /
+  /// DISARM still waiting for its ACK. A DISARM goes ahead of every other queued command.
+  /// While the link is down: the wish only (a DISARM is sent when the link comes back and
+  /// the vehicle is armed).
+  void request_arm(bool armed);
   /// Messages due at now_s (appended to out), link-loss and command-timeout events.
   void tick(double now_s, std::vector<Outgoing>& out, std::vector<SessionEvent>& events);
 
@@ -119,6 +125,7 @@ class GcsSession {
   bool link_up_{false};
   bool ever_connected_{false};
   bool arm_wanted_{false};
+  bool disarm_on_connect_{false};  // the pilot's last request was DISARM
   ManualControl sticks_{};
   double next_heartbeat_s_{-1.0};
   double next_manual_s_{-1.0};

@@ -6,6 +6,7 @@ cohelm_library(vehicle_io_sim_core
     thrusters.cpp
     velocity_controller.cpp
     command_gate.cpp
+    arm_requests.cpp
     velocity_sensor.cpp
     sim_vehicle.cpp
   PUBLIC_LIBS cohelm_geometry
