@@ -46,7 +46,7 @@ publishes() {
 }
 subscribes() {
   case "$1" in
-    vehicle_io) echo "control/command trial/event camera/feedback" ;;
+    vehicle_io) echo "control/command trial/event camera/feedback operator/input" ;;  # operator/input: the pilot's arm / disarm
     vision) echo "camera/image vehicle/state mission/path trial/event" ;;
     camera_source) echo "" ;;
     control) echo "operator/input vision/path vehicle/state mission/path trial/event" ;;

@@ -26,93 +26,14 @@
 #include "common/dds/typed.hpp"
 #include "common/dds/waitset.hpp"
 #include "common/stickmap/guidance_range.hpp"
+#include "services/haptic_console/console_log.hpp"
 #include "services/haptic_console/core/population.hpp"
 #include "services/haptic_console/core/rng.hpp"
 #include "services/haptic_console/hud_feed.hpp"
 #include "services/haptic_console/peer_watch.hpp"
+#include "services/haptic_console/wire_enums.hpp"
 
 namespace cohelm::haptic_console {
-
-// ---------------------------------------------------------------- messages
-
-std::optional<OperatorWorld> operator_world(const cohelm_mission_PathMap& m, std::string* why) {
-  if (!dds::all_finite(m)) {
-    if (why != nullptr) *why = "a field is not finite";
-    return std::nullopt;
-  }
-  std::vector<geometry::SegmentSpec> segments;
-  if (m.segments._buffer != nullptr)
-    for (std::uint32_t i = 0; i < m.segments._length; ++i)
-      segments.push_back({m.segments._buffer[i].length_m, m.segments._buffer[i].curvature_1_m});
-  std::vector<Gap> gaps;
-  for (std::uint32_t i = 0; i < m.gaps._length; ++i)
-    gaps.push_back({m.gaps._buffer[i].s_start_m, m.gaps._buffer[i].s_end_m});
-  std::vector<Target> targets;
-  for (std::uint32_t i = 0; i < m.targets._length; ++i) {
-    const cohelm_mission_Target& t = m.targets._buffer[i];
-    targets.push_back({{t.x_m, t.y_m}, t.radius_m, t.slits});
-  }
-  return operator_world({m.start_x_m, m.start_y_m, m.start_theta_rad}, segments, gaps, targets, why);
-}
-
-// ---------------------------------------------------------------- the loop
-
-ConsoleLoop::ConsoleLoop(Device& dev, const LoopParams& p)
-    : dev_(dev), p_(p), timing_(1.0 / p.rate_hz), clock_(p.rate_hz, &timing_), mode_(p.default_mode) {}
-
-LoopOutbox ConsoleLoop::cycle(double t_s, double dt_s, const LoopInbox& in) {
-  if (in.trial_seq != trial_seen_) {
-    trial_seen_ = in.trial_seq;
-    if (in.trial_mode != ModeRequest::kNone) mode_ = in.trial_mode;
-  }
-  DeviceInputs di;
-  di.t_s = t_s;
-  di.dt_s = std::isfinite(dt_s) ? std::clamp(dt_s, 0.0, p_.dt_max_s) : 0.0;
-  di.guidance = in.guidance;
-  di.truth = in.truth;
-  if (in.status && t_s - in.status->received_s <= p_.status_timeout_s) {
-    di.assist.mode = in.status->mode;
-    di.assist.active = in.status->active;
-    di.assist.reason = in.status->reason;
-  } else {
-    di.assist.mode = mode_ == ModeRequest::kCc ? ControlMode::kCooperative : ControlMode::kManual;
-    di.assist.active = false;
-    di.assist.reason = AssistReason::kPathStale;
-  }
-  if (in.guidance) di.assist.phi_d_rad = in.guidance->phi_d_rad;
-  if (in.vehicle && t_s - in.vehicle->received_s <= p_.vehicle_state_timeout_s)
-    di.vehicle_armed = in.vehicle->armed;
-
-  LoopOutbox o;
-  o.dev = dev_.step(di);
-  // The speed gain is the console's: control and the recording get V already scaled.
-  o.dev.speed_m_s *= o.dev.speed_gain;
-  // An odd number of presses since the last cycle flips the request.
-  if (((o.dev.mode_toggles - toggles_seen_) & 1U) != 0U) {
-    mode_ = mode_ == ModeRequest::kCc ? ModeRequest::kMc : ModeRequest::kCc;
-  }
-  toggles_seen_ = o.dev.mode_toggles;
-  o.cycle = ++cycles_;
-  o.t_s = t_s;
-  o.mode_request = mode_;
-  o.window_period_max_ms = clock_.window_period_max_ms();
-  o.window_work_max_ms = clock_.window_work_max_ms();
-  o.overruns = clock_.stats().overruns;
-  return o;
-}
-
-void ConsoleLoop::run(const std::atomic<bool>& stop, Latest<LoopInbox>& in, Latest<LoopOutbox>& out) {
-  dev_.start();
-  started_.store(true, std::memory_order_release);
-  clock_.restart();
-  while (!stop.load(std::memory_order_relaxed)) {
-    const std::int64_t wake = clock_.wait();
-    in.read();
-    out.write(cycle(1e-9 * static_cast<double>(wake), clock_.last_period_s(), in.current()));
-    clock_.done();
-  }
-  dev_.stop();
-}
 
 // ---------------------------------------------------------------- the node
 
@@ -129,38 +50,7 @@ using ImageMsg = cohelm_camera_CameraImage;
 using PathMsg = cohelm_perception_PathObservation;
 using VehicleMsg = cohelm_vehicle_VehicleState;
 
-// The console's mirrors of the IDL enums (devices/device.hpp, core/sim_operator.hpp) are
-// cast to and from the wire: every enumerator is pinned here, and the counts match.
-static_assert(static_cast<int>(ModeRequest::kNone) == cohelm_input_MODE_REQUEST_NONE);
-static_assert(static_cast<int>(ModeRequest::kMc) == cohelm_input_MODE_REQUEST_MC);
-static_assert(static_cast<int>(ModeRequest::kCc) == cohelm_input_MODE_REQUEST_CC);
-static_assert(msgs::EnumInfo<cohelm_input_ModeRequest>::names.size() == 3);
-static_assert(static_cast<int>(ArmRequest::kNone) == cohelm_input_ARM_REQUEST_NONE);
-static_assert(static_cast<int>(ArmRequest::kArm) == cohelm_input_ARM_REQUEST_ARM);
-static_assert(static_cast<int>(ArmRequest::kDisarm) == cohelm_input_ARM_REQUEST_DISARM);
-static_assert(msgs::EnumInfo<cohelm_input_ArmRequest>::names.size() == 3);
-static_assert(static_cast<int>(ControlMode::kManual) == cohelm_control_MODE_MC);
-static_assert(static_cast<int>(ControlMode::kCooperative) == cohelm_control_MODE_CC);
-static_assert(msgs::EnumInfo<cohelm_control_Mode>::names.size() == 2);
-static_assert(static_cast<int>(AssistReason::kActive) == cohelm_control_ASSIST_ACTIVE);
-static_assert(static_cast<int>(AssistReason::kManualMode) == cohelm_control_ASSIST_MANUAL_MODE);
-static_assert(static_cast<int>(AssistReason::kPathInvalid) == cohelm_control_ASSIST_PATH_INVALID);
-static_assert(static_cast<int>(AssistReason::kPathStale) == cohelm_control_ASSIST_PATH_STALE);
-static_assert(static_cast<int>(AssistReason::kOperatorOff) == cohelm_control_ASSIST_OPERATOR_OFF);
-static_assert(static_cast<int>(AssistReason::kDeadman) == cohelm_control_ASSIST_DEADMAN);
-static_assert(static_cast<int>(AssistReason::kNoVehicle) == cohelm_control_ASSIST_NO_VEHICLE);
-static_assert(msgs::EnumInfo<cohelm_control_AssistReason>::names.size() == 7);
-
-template <class E>
-std::string_view enum_name(E v, std::size_t prefix) {
-  const auto& names = msgs::EnumInfo<E>::names;
-  const auto i = static_cast<std::size_t>(v);
-  return i < names.size() ? names[i].substr(prefix) : std::string_view("?");
-}
-
-std::string_view mode_request_name(ModeRequest m) {
-  return enum_name(static_cast<cohelm_input_ModeRequest>(m), 13);  // drop "MODE_REQUEST_"
-}
+// The wire enums and their names: wire_enums.hpp.
 
 using dds::set_text;
 using dds::text_of;
@@ -447,24 +337,8 @@ class ConsoleNode {
   }
 
   void on_image(const ImageMsg& m, double now_s) {
-    const bool enc_ok =
-        m.encoding >= cohelm_camera_ENCODING_JPEG && m.encoding <= cohelm_camera_ENCODING_BGR8;
-    if (!enc_ok || m.width == 0 || m.height == 0 || m.data._length == 0 || !dds::all_finite(m) ||
-        !(m.fx_px > 0.0) || !(m.fy_px > 0.0))
+    if (!camera_frame_of(m, now_s, frame_))
       return drop(Fault::kImage, "bad encoding, size or intrinsics", now_s);
-    frame_.data.assign(m.data._buffer, m.data._buffer + m.data._length);
-    frame_.encoding = static_cast<CameraFrame::Encoding>(m.encoding);
-    frame_.width_px = m.width;
-    frame_.height_px = m.height;
-    frame_.camera.width_px = m.width;
-    frame_.camera.height_px = m.height;
-    frame_.camera.fx_px = m.fx_px;
-    frame_.camera.fy_px = m.fy_px;
-    frame_.camera.cx_px = m.cx_px;
-    frame_.camera.cy_px = m.cy_px;
-    frame_.camera.offset_body_m = {m.offset_xi_m, m.offset_eta_m};
-    frame_.seq = m.seq;
-    frame_.received_s = now_s;
     feed_.put_frame(frame_);
     // HUD: the video's rate and latency (capture stamp to receipt, both CLOCK_REALTIME).
     video_meter_.add(now_s, static_cast<double>(dds::now_ns() - m.stamp_ns) * 1e-9);
@@ -570,26 +444,7 @@ class ConsoleNode {
     if (!input_w_.write(msg)) drop(Fault::kWrite, "operator/input write failed", now_s);
     log_changes(o);
     if (display_) {
-      model_.t_s = now_s;
-      model_.phi_y_rad = o.dev.phi_y_rad;
-      model_.phi_d_rad = o.dev.haptic.phi_d_rad;
-      model_.guidance_weight = o.dev.haptic.weight;
-      model_.guidance_fresh = o.dev.haptic.guidance_fresh;
-      model_.speed_m_s = o.dev.speed_m_s;
-      model_.stick_x = o.dev.stick_x;
-      model_.device_ok = o.dev.device_ok;
-      model_.armed = o.dev.armed;
-      model_.assist_off = o.dev.assist_off;
-      model_.mode_request = mode_request_name(o.mode_request);
-      // HUD: the console's own state and the video statistics.
-      model_.hud.phi_y_rad = o.dev.phi_y_rad;
-      model_.hud.phi_d_rad = o.dev.haptic.phi_d_rad;
-      model_.hud.guidance_weight = o.dev.haptic.weight;
-      model_.hud.guidance_fresh = o.dev.haptic.guidance_fresh;
-      model_.hud.phi_max_rad = cfg_.stick_map.phi_max_rad;
-      model_.hud.device_ok = o.dev.device_ok;
-      model_.hud.input_armed = o.dev.armed;
-      model_.hud.assist_off_held = o.dev.assist_off;
+      put_loop_output(model_, o, now_s, cfg_.stick_map.phi_max_rad);
       model_.hud.video = video_meter_.stats(now_s);
       model_.hud.path_valid = path_meter_.stats(now_s);
       model_.hud.path_reject = now_s - path_reject_s_ <= 2.0 ? path_reject_ : std::string();
@@ -606,29 +461,7 @@ class ConsoleNode {
     last_out_ = o;
   }
 
-  void log_changes(const LoopOutbox& o) {
-    auto& log = ctx_.log();
-    const bool first = last_out_.cycle == 0;
-    if (first || o.mode_request != last_out_.mode_request)
-      log.info("mode request {}", mode_request_name(o.mode_request));
-    if (first || o.dev.device_ok != last_out_.dev.device_ok)
-      log.info(o.dev.device_ok ? "device ok" : "device missing: zero input, device_ok false");
-    if (!first && o.dev.armed != last_out_.dev.armed)
-      log.info(o.dev.armed ? "input armed" : "input disarmed: zero input");
-    if (o.dev.haptic.guidance_fresh != last_out_.dev.haptic.guidance_fresh) {
-      log.info(o.dev.haptic.guidance_fresh ? "guidance fresh" : "guidance stale or absent: centring only");
-    }
-    if (!first && o.dev.assist_off != last_out_.dev.assist_off)
-      log.info(o.dev.assist_off ? "assist-off button held" : "assist-off button released");
-    if (o.dev.arm_requests != last_out_.dev.arm_requests)
-      log.info("pilot asks to {} the vehicle (request {})", arm_request_name(o.dev.arm_request),
-               o.dev.arm_requests);
-    if (o.dev.arm_refused != last_out_.dev.arm_refused)
-      log.warn("arm chord refused: centre both sticks first");
-    if (o.dev.markers != last_out_.dev.markers) log.info("marker {} set", o.dev.markers);
-    if (!first && o.dev.speed_gain != last_out_.dev.speed_gain)
-      log.info("speed gain {:.0f} %", 100.0 * o.dev.speed_gain);
-  }
+  void log_changes(const LoopOutbox& o) { log_output_changes(ctx_.log(), o, last_out_); }
 
   void publish_recognitions() {
     RecognitionEvent e;
@@ -657,36 +490,7 @@ class ConsoleNode {
     }
   }
 
-  void log_sdl_events() {
-    auto& log = ctx_.log();
-    SdlEvent e;
-    while (sdl_->pop_event(e)) {
-      switch (e.kind) {
-        case SdlEvent::Kind::kConnected:
-          log.info("joystick connected: '{}'", e.text);
-          break;
-        case SdlEvent::Kind::kRemoved:
-          log.warn("joystick {}: input zeroed, force released, waiting for it to come back", e.text);
-          break;
-        case SdlEvent::Kind::kForceFeedback:
-          log.info("force feedback on '{}' (constant effect, {} N at full level)", e.text,
-                   cfg_.sdl.force_max_n);
-          break;
-        case SdlEvent::Kind::kNoForceFeedback:
-          if (!no_ff_warned_) {
-            no_ff_warned_ = true;
-            log.warn("no force feedback ({}): running as a plain joystick, no guidance force", e.text);
-          }
-          break;
-        case SdlEvent::Kind::kMappings:
-          log.info("SDL: {} ({})", e.text, cfg_.sdl.mapping_file);
-          break;
-        case SdlEvent::Kind::kError:
-          log.error("SDL: {}", e.text);
-          break;
-      }
-    }
-  }
+  void log_sdl_events() { log_device_events(ctx_.log(), *sdl_, cfg_.sdl, no_ff_warned_); }
 
   void log_stats() {
     const LoopOutbox& o = outbox_box_.current();
@@ -695,33 +499,7 @@ class ConsoleNode {
         o.window_period_max_ms, o.window_work_max_ms, o.overruns);
   }
 
-  void log_summary() {
-    const LoopTiming::Summary s = loop_.timing().summary();
-    ctx_.log().info(
-        "haptic loop statistics: {} cycles at {:.3f} ms: period p50 {:.4f} ms p99 {:.4f} ms max {:.4f} ms "
-        "min {:.4f} "
-        "ms; wake-up lateness p50 {:.4f} ms p99 {:.4f} ms max {:.4f} ms; work p50 {:.4f} ms p99 {:.4f} ms "
-        "max {:.4f} "
-        "ms; {} overruns, {} periods over 1.5x",
-        s.cycles, s.nominal_ms, s.period_p50_ms, s.period_p99_ms, s.period_max_ms, s.period_min_ms,
-        s.late_p50_ms, s.late_p99_ms, s.late_max_ms, s.work_p50_ms, s.work_p99_ms, s.work_max_ms, s.overruns,
-        s.long_periods);
-    if (sdl_ != nullptr) {
-      const SdlTimings& t = sdl_->timings();
-      const auto polls = t.polls.load();
-      const auto updates = t.updates.load();
-      ctx_.log().info(
-          "SDL ({}): {} polls, mean {:.1f} us, max {:.1f} us; {} effect updates, mean {:.1f} us, max {:.1f} "
-          "us",
-          cfg_.sdl.io_thread ? "device thread" : "loop thread", polls,
-          polls > 0 ? t.poll_sum_us.load() / static_cast<double>(polls) : 0.0, t.poll_max_us.load(), updates,
-          updates > 0 ? t.update_sum_us.load() / static_cast<double>(updates) : 0.0, t.update_max_us.load());
-    }
-    if (display_) {
-      ctx_.log().info("display: {} frames drawn, {} decode errors, longest draw {:.1f} ms",
-                      display_->frames_drawn(), display_->decode_errors(), display_->draw_max_ms());
-    }
-  }
+  void log_summary() { log_loop_summary(ctx_.log(), loop_.timing(), sdl_, cfg_.sdl, display_.get()); }
 
   runtime::Context& ctx_;
   const Config& cfg_;

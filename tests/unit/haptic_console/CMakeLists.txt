@@ -6,6 +6,7 @@ cohelm_test(unit_haptic_console
     population_test.cpp
     hud_test.cpp
     buttons_test.cpp
+    pilot_actions_test.cpp
   LIBS haptic_console_core)
 
 # The node's devices and loop (SDL through its virtual joystick, headless) and the display.

@@ -355,3 +355,61 @@ TEST(GcsSession, ReconnectionDoesNotReArmAVehicleThatDisarmedMeanwhile) {
   for (int i = 0; i < 100; ++i) r.tick(6.0 + i * 0.01);
   EXPECT_TRUE(r.commands().empty());
 }
+
+TEST(GcsSession, ThePilotsRequestIsSentEvenWhenTheWishIsUnchangedAndADisarmGoesFirst) {
+  mav::GcsParams p;
+  p.set_mode = false;  // three interval commands queue on connection
+  Link r(p);
+  r.s.set_arm_wanted(true);
+  r.recv(vehicle_heartbeat(2, true), 0.0);
+  r.recv(vehicle_heartbeat(2, false), 0.5);  // disarmed on its own side
+  r.s.request_arm(true);                     // the wish was already "armed": sent all the same
+  r.s.request_arm(false);                    // replaced before it went out, and first in line
+  r.out.clear();
+  r.tick(0.6);
+  auto c = r.commands();
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].command, mav::kCmdComponentArmDisarm);
+  EXPECT_EQ(c[0].param[0], 0.0f) << "DISARM ahead of the queued interval commands";
+  r.ack(c[0].command, 0.61);
+  int arm_disarm = 0;
+  for (int i = 0; i < 10; ++i) {
+    r.out.clear();
+    r.tick(0.7 + i * 0.01);
+    for (const auto& x : r.commands()) {
+      arm_disarm += x.command == mav::kCmdComponentArmDisarm ? 1 : 0;
+      r.ack(x.command, 0.7 + i * 0.01);
+    }
+  }
+  EXPECT_EQ(arm_disarm, 0) << "the superseded ARM is not sent";
+  r.s.request_arm(true);  // re-arm: ARM again although the last wish (true) was unchanged before
+  r.out.clear();
+  r.tick(1.0);
+  c = r.commands();
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].param[0], 1.0f);
+  r.ack(c[0].command, 1.01, mav::kResultDenied);  // the vehicle refuses: reported, not retried
+  EXPECT_TRUE(r.has_event(mav::SessionEvent::Kind::kCommandFailed));
+}
+
+TEST(GcsSession, ADisarmAskedWhileTheLinkIsDownIsSentWhenItComesBack) {
+  mav::GcsParams p;
+  p.attitude_hz = p.pressure_hz = p.sys_status_hz = 0;
+  p.set_mode = false;
+  Link r(p);
+  r.s.set_arm_wanted(true);
+  r.recv(vehicle_heartbeat(2, true), 0.0);
+  r.tick(4.0);  // link lost (3 s)
+  ASSERT_FALSE(r.s.link_up());
+  r.s.request_arm(false);
+  r.out.clear();
+  r.tick(4.1);
+  EXPECT_TRUE(r.commands().empty()) << "nowhere to send";
+  r.recv(vehicle_heartbeat(2, true), 5.0);  // back, still armed
+  r.out.clear();
+  r.tick(5.01);
+  const auto c = r.commands();
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].command, mav::kCmdComponentArmDisarm);
+  EXPECT_EQ(c[0].param[0], 0.0f);
+}

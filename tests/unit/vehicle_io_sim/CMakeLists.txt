@@ -5,6 +5,7 @@ cohelm_test(unit_vehicle_io_sim
     thrusters_test.cpp
     velocity_controller_test.cpp
     command_gate_test.cpp
+    arm_requests_test.cpp
     sim_vehicle_test.cpp
     velocity_sensor_test.cpp
   LIBS vehicle_io_sim_core
