@@ -3,7 +3,8 @@
 median, p99 and max (tools/analysis/cohelm_analysis/latency.py says how each hop is
 measured).
 
-  tools/latency.py RUN                 RUN/recording (or RUN itself) -> table on stdout
+  tools/latency.py RUN                 RUN/recording (or RUN itself) -> table on stdout, and
+                                       a line with the pilot's markers (operator/input marker_count)
   tools/latency.py RUN --plot FILE     also a box plot of every hop
   tools/latency.py RUN --json FILE     also the figures as JSON
 
@@ -33,6 +34,7 @@ def main(argv=None) -> int:
         print(f"latency: error: {e}", file=sys.stderr)
         return 2
     sys.stdout.write(f"latency budget of {rec}\n\n" + latency.table(hops))
+    sys.stdout.write("\n" + latency.markers_line(rec))  # the pilot's markers, with their time
     if args.plot:
         latency.plot(hops, args.plot)
     if args.json:

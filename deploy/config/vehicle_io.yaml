@@ -64,7 +64,7 @@ command:
   max_abs_omega_rad_s: 1.5  # [0.01, 5] rad/s; a larger |omega| drops the command
   depth_min_m: 0.3  # [0, 10] m; shallowest accepted depth target (a negative target means hold, always accepted)
   depth_max_m: 1.5  # [0, 10] m; deepest accepted depth target
-  armed_at_start: true  # true or false; the thrusters may run from start (the sim has no arming switch)
+  armed_at_start: true  # true or false; the thrusters may run from start (the pilot arms and disarms on operator/input afterwards)
 camera:
   width_px: 640  # [16, 4096] px; image width
   height_px: 480  # [16, 4096] px; image height

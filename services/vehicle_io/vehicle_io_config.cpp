@@ -201,7 +201,7 @@ void describe(config::Binder& b, Config& c) {
         "shallowest accepted depth target (a negative target means hold, always accepted)");
   b.num("command.depth_max_m", c.depth.max_m, 0.0, 10.0, "m", "deepest accepted depth target");
   b.flag("command.armed_at_start", g.armed_at_start,
-         "the thrusters may run from start (the sim has no arming switch)");
+         "the thrusters may run from start (the pilot arms and disarms on operator/input afterwards)");
 
   b.integer("camera.width_px", c.camera_width_px, 16, 4096, "px", "image width");
   b.integer("camera.height_px", c.camera_height_px, 16, 4096, "px", "image height");

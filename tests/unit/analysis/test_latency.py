@@ -110,6 +110,7 @@ class Budget(unittest.TestCase):
                             "--json", str(js)], capture_output=True, text=True, timeout=60)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("| capture -> control/command (total) | 50 | 5.50 | 5.50 | 5.50 |", r.stdout)
+        self.assertIn("markers: none", r.stdout, "no operator/input recorded")
         self.assertGreater(png.stat().st_size, 1000)
         self.assertEqual(len(json.loads(js.read_text())), 8)
         r = subprocess.run([PYTHON, str(TOOLS_DIR / "latency.py"), str(self.root / "nothing")],
@@ -117,6 +118,21 @@ class Budget(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
         self.assertIn("latency: error:", r.stderr)
         self.assertIn("camera_image.csv: missing", r.stderr)
+
+    def test_markers_are_where_marker_count_steps_up(self):
+        rec = make_recording(self.root)
+        # operator/input at 100 Hz; the pilot presses the marker at 1.0 s and 2.5 s.
+        rows = [[T0 + i * 10 * MS, i + 1, (i >= 100) + (i >= 250)] for i in range(300)]
+        write(rec / "operator_input.csv", ["recv_ns", "seq", "marker_count"], rows)
+        self.assertEqual(latency.markers(rec), [(1, T0 + 1000 * MS), (2, T0 + 2500 * MS)])
+        self.assertEqual(latency.markers_line(rec), "markers: 2 (#1 at 1.00 s, #2 at 2.50 s)\n")
+        r = subprocess.run([PYTHON, str(TOOLS_DIR / "latency.py"), str(self.root)], capture_output=True, text=True,
+                           timeout=60)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("markers: 2 (#1 at 1.00 s, #2 at 2.50 s)", r.stdout)
+        # A recording from before the field: no column, no markers, no error.
+        write(rec / "operator_input.csv", ["recv_ns", "seq"], [[T0, 1]])
+        self.assertEqual(latency.markers(rec), [])
 
 
 if __name__ == "__main__":

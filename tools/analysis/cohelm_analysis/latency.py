@@ -142,6 +142,35 @@ def hops(rec: Path) -> list[Hop]:
     return out
 
 
+def markers(rec: Path) -> list[tuple[int, int]]:
+    """The pilot's markers (issue 20): (marker number, recv_ns) of each operator/input sample
+    where marker_count steps up. Empty when the recording has no operator/input, or one from
+    a build before the field (no marker_count column)."""
+    path = rec / "operator_input.csv"
+    try:
+        cols = read_columns(path, ("recv_ns", "marker_count"))
+    except LatencyError:
+        return []
+    out = []
+    last = None
+    for t, n in zip(cols["recv_ns"], cols["marker_count"]):
+        if last is not None and n > last:
+            out.append((int(n), int(t)))
+        last = n if last is None else max(last, n)
+    return out
+
+
+def markers_line(rec: Path, t0_ns: int | None = None) -> str:
+    """'markers: none' or 'markers: 2 (#1 at 12.30 s, #2 at 15.10 s)', seconds from t0_ns
+    (default: the first operator/input sample)."""
+    m = markers(rec)
+    if not m:
+        return "markers: none\n"
+    if t0_ns is None:
+        t0_ns = int(read_columns(rec / "operator_input.csv", ("recv_ns",))["recv_ns"][0])
+    return f"markers: {len(m)} (" + ", ".join(f"#{n} at {(t - t0_ns) * 1e-9:.2f} s" for n, t in m) + ")\n"
+
+
 def table(hop_list: list[Hop]) -> str:
     """A markdown table: hop, n, median, p99, max."""
     lines = ["| hop | n | median ms | p99 ms | max ms |", "|---|---|---|---|---|"]
