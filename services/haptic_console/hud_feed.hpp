@@ -67,6 +67,8 @@ inline void put_loop_output(DisplayModel& m, const LoopOutbox& o, double now_s, 
   m.hud.device_ok = o.dev.device_ok;
   m.hud.input_armed = o.dev.armed;
   m.hud.assist_off_held = o.dev.assist_off;
+  m.hud.speed_gain = o.dev.speed_gain;
+  m.hud.markers = o.dev.markers;
 }
 
 /// A camera/image sample as the display's frame (copied), received at now_s; false (frame

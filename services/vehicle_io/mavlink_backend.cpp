@@ -174,7 +174,9 @@ void MavlinkBackend::log_events(double now_s) {
         log_->warn("mavlink: link lost: no vehicle heartbeat for {} s", p_.gcs.link_timeout_s);
         break;
       case K::kArmedChanged:
-        log_->warn("mavlink: vehicle {}", e.value != 0 ? "armed" : "DISARMED (by the vehicle side)");
+        log_->warn("mavlink: vehicle {}", e.value != 0            ? "armed"
+                                          : session_.arm_wanted() ? "DISARMED (by the vehicle side)"
+                                                                  : "disarmed (as asked)");
         break;
       case K::kModeChanged:
         log_->info("mavlink: vehicle mode {}", e.value);

@@ -38,4 +38,9 @@ if(TARGET ardusub_sim AND TARGET vehicle_io)
     COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/standin_vehicle_io.js ${PROJECT_BINARY_DIR}/bin 24780)
   set_tests_properties(it_vehicle_io_mavlink_standin PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 180
     ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;COHELM_DOMAIN=78;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+  # The pilot's arm / disarm through the MAVLink backend (issue 20): console -> vehicle_io -> stand-in.
+  add_test(NAME it_vehicle_io_mavlink_arm
+    COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/standin_arm.js ${PROJECT_BINARY_DIR}/bin 24781)
+  set_tests_properties(it_vehicle_io_mavlink_arm PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 120
+    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;COHELM_DOMAIN=79;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 endif()

@@ -160,6 +160,8 @@ HudView build_hud(const HudInputs& in, const HudParams& p) {
 
   std::string mode = st_fresh ? (st->mode == ControlMode::kCooperative ? "CC" : "MC") : "--";
   if (veh != nullptr) mode += "  " + ardusub_mode_name(veh->vehicle_mode);
+  // The gamepad's speed gain, only when it limits the speed (full speed needs no reminder).
+  if (in.speed_gain < 0.995) mode += fmt::format("  GAIN {:.0f} %", 100.0 * in.speed_gain);
   v.flight_mode = {mode, st_fresh ? HudLevel::kInfo : HudLevel::kWarn};
 
   // ---- assistance
@@ -221,6 +223,7 @@ HudView build_hud(const HudInputs& in, const HudParams& p) {
       v.recording = {"REC ?", HudLevel::kInfo};
       break;
   }
+  if (in.markers > 0) v.recording.text += fmt::format("  MARK {}", in.markers);  // the pilot's markers
 
   // ---- link health
   for (std::size_t i = 0; i < in.received.size(); ++i) {

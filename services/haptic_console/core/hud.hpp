@@ -109,6 +109,8 @@ struct HudInputs {
   bool device_ok{true};
   bool input_armed{true};  ///< the console's input is live (SDL: after its arm button)
   bool assist_off_held{false};
+  double speed_gain{1.0};    ///< the gamepad's speed gain step, (0, 1]
+  std::uint32_t markers{0};  ///< marker presses so far
 };
 
 struct HudItem {

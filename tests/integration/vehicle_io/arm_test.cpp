@@ -66,7 +66,9 @@ TEST(VehicleIoArming, ThePilotsDisarmStopsTheThrustersAndTheChordArmsAgain) {
   for (const auto& t : truth.since(off.recv_s)) {
     ASSERT_LE(thrust_abs_max(t.v), prev + 1e-9) << "thrust rising while disarmed";
     prev = thrust_abs_max(t.v);
-    if (t.recv_s > off.recv_s + 0.6) ASSERT_LT(thrust_abs_max(t.v), 0.02) << "thrust while disarmed";
+    if (t.recv_s > off.recv_s + 0.6) {
+      ASSERT_LT(thrust_abs_max(t.v), 0.02) << "thrust while disarmed";
+    }
   }
   std::printf("thrust 1.2 s after the disarm: %.2e N (cruising: %.2f N)\n", prev, thrust_abs_max(cruising));
   for (const auto& s : state.since(off.recv_s + 0.1)) ASSERT_FALSE(s.v.armed);

@@ -47,6 +47,16 @@ TEST(Hud, NormalStateHasNoBannerAndReadsEveryField) {
   EXPECT_FALSE(v.yaw.on_target);
 }
 
+TEST(Hud, TheGamepadsSpeedGainAndMarkersAreShownOnceTheyMatter) {
+  HudInputs in = normal();
+  in.speed_gain = 0.6;
+  in.markers = 2;
+  const HudView v = build_hud(in, HudParams{});
+  EXPECT_EQ(v.flight_mode.text, "CC  MANUAL  GAIN 60 %");
+  EXPECT_EQ(v.recording.text, "REC  MARK 2");
+  EXPECT_FALSE(v.banner) << "neither is a warning";
+}
+
 TEST(Hud, APathObservationRateBelowTheMinimumSaysWhy) {
   HudInputs in = normal();
   HudView v = build_hud(in, HudParams{});

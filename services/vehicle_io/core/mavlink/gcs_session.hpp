@@ -103,6 +103,8 @@ class GcsSession {
 
   const VehicleView& vehicle() const { return v_; }
   bool link_up() const { return link_up_; }
+  /// The arming wish (set_arm_wanted / request_arm).
+  bool arm_wanted() const { return arm_wanted_; }
   /// Seconds since the last vehicle heartbeat at now_s; infinity before the first.
   double link_age_s(double now_s) const;
   std::uint64_t foreign_frames() const { return foreign_; }
