@@ -123,4 +123,15 @@ function checker() {
   return { check, finish };
 }
 
-module.exports = { Proc, echo, MavPeer, rateOf, sleep, mono, checker };
+// Polls fn every 10 ms until it returns something truthy (returned), or null after timeoutS.
+async function until(fn, timeoutS) {
+  const end = mono() + timeoutS;
+  while (mono() < end) {
+    const v = fn();
+    if (v) return v;
+    await sleep(10);
+  }
+  return null;
+}
+
+module.exports = { Proc, echo, MavPeer, rateOf, sleep, mono, checker, until };

@@ -7,21 +7,11 @@
 //  3. the arm chord (start + back held 0.8 s) on the disarmed vehicle -> ARM, ACKed: armed.
 // usage: node standin_arm.js BIN_DIR UDP_PORT
 'use strict';
-const { Proc, echo, sleep, mono, checker } = require('./harness');
+const { Proc, echo, sleep, mono, checker, until } = require('./harness');
 
 const [bin, portArg] = process.argv.slice(2);
 const port = Number(portArg);
 const { check, finish } = checker();
-
-async function until(fn, timeoutS) {
-  const end = mono() + timeoutS;
-  while (mono() < end) {
-    const v = fn();
-    if (v) return v;
-    await sleep(10);
-  }
-  return null;
-}
 
 async function main() {
   const sim = new Proc('ardusub_sim', `${bin}/ardusub_sim`, ['--gcs', `127.0.0.1:${port}`]);

@@ -10,21 +10,11 @@
 //     resumed, vehicle/state shows the ArduSub-side disarm and nothing re-arms.
 // usage: node standin_vehicle_io.js BIN_DIR UDP_PORT
 'use strict';
-const { Proc, echo, sleep, mono, checker } = require('./harness');
+const { Proc, echo, sleep, mono, checker, until } = require('./harness');
 
 const [bin, portArg] = process.argv.slice(2);
 const port = Number(portArg);
 const { check, finish } = checker();
-
-async function until(fn, timeoutS) {
-  const end = mono() + timeoutS;
-  while (mono() < end) {
-    const v = fn();
-    if (v) return v;
-    await sleep(10);
-  }
-  return null;
-}
 
 function startVio() {
   return new Proc('vehicle_io', `${bin}/vehicle_io`, ['--backend', 'mavlink', '--set', 'mavlink.host=127.0.0.1', '--set', `mavlink.port=${port}`, '--set', 'rates.stats_period_s=0']);
