@@ -114,6 +114,8 @@ struct HudInputs {
   /// Why the console refuses control's guidance (core/guidance_map.hpp: "stick map differs
   /// from control's: ..."); empty when it uses it. Shown as assistance off with the reason.
   std::string guidance_refused;
+  double speed_gain{1.0};    ///< the gamepad's speed gain step, (0, 1]
+  std::uint32_t markers{0};  ///< marker presses so far
 };
 
 struct HudItem {
