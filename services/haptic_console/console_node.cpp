@@ -8,13 +8,10 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <deque>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -27,11 +24,10 @@
 #include "common/dds/waitset.hpp"
 #include "common/stickmap/guidance_range.hpp"
 #include "services/haptic_console/console_log.hpp"
-#include "services/haptic_console/core/population.hpp"
-#include "services/haptic_console/core/rng.hpp"
 #include "services/haptic_console/guidance_gate.hpp"
 #include "services/haptic_console/hud_feed.hpp"
 #include "services/haptic_console/peer_watch.hpp"
+#include "services/haptic_console/trial_follower.hpp"
 #include "services/haptic_console/wire_enums.hpp"
 
 namespace cohelm::haptic_console {
@@ -74,14 +70,6 @@ constexpr std::array<std::string_view, static_cast<std::size_t>(Fault::kCount)> 
     "control/guidance", "control/status", "sim/truth",     "mission/path", "trial/event",
     "camera/image",     "vision/path",    "vehicle/state", "publishing"};
 
-struct TrialInfo {
-  std::uint32_t trial_index{0};
-  int participant{1};
-  std::string mode;  // "MC", "CC" or "" before any trial
-  std::uint64_t population_seed{1};
-  std::uint64_t trial_seed{1};
-};
-
 class ConsoleNode {
  public:
   ConsoleNode(runtime::Context& ctx, const Config& cfg)
@@ -118,9 +106,6 @@ class ConsoleNode {
     if (image_r_) ws_.attach(image_r_->data_condition(), cookie++);
     if (path_r_) ws_.attach(path_r_->data_condition(), cookie++);
     ws_.attach(vehicle_r_.data_condition(), cookie++);
-    trial_.participant = cfg.participant;
-    trial_.population_seed = static_cast<std::uint64_t>(cfg.population_seed);
-    trial_.trial_seed = static_cast<std::uint64_t>(cfg.trial_seed);
     model_.device = cfg.device;
     model_.phi_max_rad = cfg.stick_map.phi_max_rad;
   }
@@ -242,7 +227,7 @@ class ConsoleNode {
       log.info(
           "simulated operator: participant {} of population {} (trial seed {}) until a TRIAL_START; "
           "waiting for {}",
-          trial_.participant, trial_.population_seed, trial_.trial_seed, cfg_.topics.mission_path);
+          cfg_.participant, cfg_.population_seed, cfg_.trial_seed, cfg_.topics.mission_path);
     }
   }
 
@@ -355,71 +340,14 @@ class ConsoleNode {
 
   void on_map(const MapMsg& m, double now_s) {
     std::string why;
-    std::optional<OperatorWorld> w = operator_world(m, &why);
-    if (!w) return drop(Fault::kMap, why, now_s);
-    ctx_.log().info("{} '{}': {:.2f} m of path, {} gaps, {} targets", cfg_.topics.mission_path,
-                    text_of(m.name), w->path.length(), w->gaps.size(), w->targets.size());
-    world_ = std::move(w);
-    build_participant();
+    if (!trials_.on_map(m, &why)) drop(Fault::kMap, why, now_s);
   }
 
   void on_trial_start(const EventMsg& m, double now_s) {
-    TrialInfo t = trial_;
-    t.trial_index = m.trial_index;
-    const std::string mode = text_of(m.mode);
-    if (mode == "MC" || mode == "CC") {
-      t.mode = mode;
-      inbox_.trial_mode = mode == "CC" ? ModeRequest::kCc : ModeRequest::kMc;
-    } else {
-      drop(Fault::kEvent, "TRIAL_START mode '" + mode + "' is not MC or CC: mode request unchanged", now_s);
-      inbox_.trial_mode = ModeRequest::kNone;
-    }
+    std::vector<std::string> problems;
+    inbox_.trial_mode = trials_.on_trial_start(m, &problems);
     ++inbox_.trial_seq;
-    if (m.participant >= 1) {
-      t.participant = m.participant;
-    } else {
-      drop(Fault::kEvent, "TRIAL_START participant < 1: keeping participant " + std::to_string(t.participant),
-           now_s);
-    }
-    const std::string detail = text_of(m.detail);
-    if (const auto seeds = trial_seeds(m.seeds_set, m.population_seed, m.trial_seed, detail)) {
-      t.population_seed = seeds->population_seed;
-      t.trial_seed = seeds->trial_seed;
-    } else {
-      drop(Fault::kEvent,
-           "TRIAL_START has no seeds (seeds_set false, detail '" + detail +
-               "' lacks population_seed=S trial_seed=T): keeping the seeds",
-           now_s);
-    }
-    trial_ = t;
-    ctx_.log().info("trial {} ({}) started: participant {}, population seed {}, trial seed {}", t.trial_index,
-                    t.mode.empty() ? "mode unchanged" : t.mode, t.participant, t.population_seed,
-                    t.trial_seed);
-    build_participant();
-  }
-
-  void build_participant() {
-    if (sim_ == nullptr || !sim_->params().operator_enabled || !world_) return;
-    const OperatorParams op =
-        trial_participant(cfg_.op, trial_.population_seed, trial_.participant, trial_.trial_seed);
-    const ConsoleParams cp = console_params(cfg_);
-    std::unique_ptr<SimParticipant> p;
-    try {
-      p.reset(
-          new SimParticipant{SimOperator(op, *world_, YawMap(cp.yaw), SpeedMap(cp.speed)), ++generation_});
-    } catch (const std::invalid_argument& e) {
-      ctx_.log().error("simulated participant rejected: {}", e.what());
-      return;
-    }
-    generations_.emplace_back(generation_, trial_);
-    while (generations_.size() > 8) generations_.pop_front();
-    sim_->offer(std::move(p));
-    ctx_.log().info(
-        "participant {} of population {} (trial seed {}, noise seed {}): reaction delay {:.3f} s, crossover "
-        "{:.3f} "
-        "rad/s, preview {:.3f} m, arm stiffness {:.2f} N/rad, cruise {:.3f} m/s, p_correct {:.3f}",
-        trial_.participant, trial_.population_seed, trial_.trial_seed, op.noise_seed, op.reaction_delay_s,
-        op.crossover_rad_s, op.preview_m, op.arm.stiffness_n_rad, op.cruise_speed_m_s, op.p_correct);
+    for (const std::string& p : problems) drop(Fault::kEvent, p, now_s);
   }
 
   // ---- output
@@ -473,33 +401,9 @@ class ConsoleNode {
   void log_changes(const LoopOutbox& o) { log_output_changes(ctx_.log(), o, last_out_); }
 
   void publish_recognitions() {
-    RecognitionEvent e;
-    while (sim_->pop_recognition(e)) {
-      TrialInfo t = trial_;
-      for (const auto& [gen, info] : generations_)
-        if (gen == e.generation) t = info;
-      EventMsg ev{};
-      ev.stamp_ns = dds::now_ns();
-      ev.kind = cohelm_mission_EVENT_TARGET_SEEN;
-      ev.trial_index = t.trial_index;
-      ev.participant = t.participant;
-      set_text(ev.mode, t.mode);
-      ev.seeds_set = true;  // the judging participant's seeds
-      ev.population_seed = t.population_seed;
-      ev.trial_seed = t.trial_seed;
-      ev.value = static_cast<std::int32_t>(e.target);
-      char detail[64];
-      std::snprintf(detail, sizeof detail, "judged=%d correct=%d", e.judged_slits, e.correct ? 1 : 0);
-      set_text(ev.detail, detail);
+    for (const EventMsg& ev : trials_.take_recognitions())
       if (event_w_ && !event_w_->write(ev))
         drop(Fault::kWrite, "trial/event write failed", runtime::mono_s());
-      ctx_.log().info("target {} seen: {} slits judged ({} true, {}{})", e.target, e.judged_slits,
-                      e.true_slits, e.correct ? "right" : "wrong", e.complete ? "" : ", glance cut short");
-    }
-    if (sim_->recognitions_dropped() != recognitions_dropped_) {
-      recognitions_dropped_ = sim_->recognitions_dropped();
-      ctx_.log().warn("{} judged targets lost (event ring full)", recognitions_dropped_);
-    }
   }
 
   void log_sdl_events() { log_device_events(ctx_.log(), *sdl_, cfg_.sdl, no_ff_warned_); }
@@ -541,10 +445,7 @@ class ConsoleNode {
   std::atomic<int> rt_rc_{0};
   std::string loop_error_;  // set before loop_state_ = -1
 
-  std::optional<OperatorWorld> world_;
-  TrialInfo trial_;
-  std::uint32_t generation_{0};
-  std::deque<std::pair<std::uint32_t, TrialInfo>> generations_;
+  TrialFollower trials_{cfg_, sim_, ctx_.log()};  // after device_: make_device() sets sim_
 
   DisplayFeed feed_;
   std::unique_ptr<DisplayWindow> display_;
@@ -565,7 +466,6 @@ class ConsoleNode {
   std::uint64_t last_cycle_{0};
   int stalled_{0};
   LoopOutbox last_out_;
-  std::uint64_t recognitions_dropped_{0};
   bool no_ff_warned_{false};
 };
 
