@@ -2,6 +2,7 @@
 # node around it (vision executable, vision_node.hpp).
 cohelm_library(vision_core
   SOURCES
+    core/colour_mask.cpp
     core/frame_decoder.cpp
     core/tape_detector.cpp
     core/tag_detector.cpp

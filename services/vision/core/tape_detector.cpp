@@ -1,5 +1,7 @@
 #include "services/vision/core/tape_detector.hpp"
 
+#include "services/vision/core/colour_mask.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -287,7 +289,8 @@ TapeColour TapeColour::from_bgr(std::uint8_t b, std::uint8_t g, std::uint8_t r) 
   return c;
 }
 
-TapeDetector::TapeDetector(const TapeParams& params) : params_(params) {
+TapeDetector::TapeDetector(const TapeParams& params)
+    : params_(params), colour_mask_(ColourMask::for_colour(params.colour)) {
   if (params_.open_px >= 3) {
     kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(params_.open_px, params_.open_px));
   }
@@ -327,27 +330,7 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
 void TapeDetector::segment(const cv::Mat& image) {
   const TapeParams& p = params_;
   if (image.type() == CV_8UC3) {
-    // The _FULL variant maps hue to 0..255, finer than 0..180 and without wrap surprises.
-    cv::cvtColor(image, hsv_, cv::COLOR_BGR2HSV_FULL);
-    const double lo_deg = p.colour.hue_center_deg - p.colour.hue_halfwidth_deg;
-    const double hi_deg = p.colour.hue_center_deg + p.colour.hue_halfwidth_deg;
-    const auto to_h = [](double deg) {
-      double d = std::fmod(deg, 360.0);
-      if (d < 0.0) d += 360.0;
-      return d * 256.0 / 360.0;
-    };
-    const double lo = to_h(lo_deg);
-    const double hi = to_h(hi_deg);
-    const cv::Scalar s_lo(0, p.colour.sat_min, p.colour.val_min);
-    if (lo <= hi) {
-      cv::inRange(hsv_, cv::Scalar(std::ceil(lo), p.colour.sat_min, p.colour.val_min),
-                  cv::Scalar(std::floor(hi), 255, 255), mask_);
-    } else {  // the window wraps through hue 0 (red)
-      cv::inRange(hsv_, cv::Scalar(std::ceil(lo), p.colour.sat_min, p.colour.val_min),
-                  cv::Scalar(255, 255, 255), mask_);
-      cv::inRange(hsv_, s_lo, cv::Scalar(std::floor(hi), 255, 255), mask2_);
-      cv::bitwise_or(mask_, mask2_, mask_);
-    }
+    colour_mask_->apply(image, mask_);  // = hsv_window_mask(), bit for bit
   } else {
     cv::inRange(image, cv::Scalar(p.colour.gray_min), cv::Scalar(p.colour.gray_max), mask_);
   }

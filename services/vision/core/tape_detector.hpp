@@ -24,6 +24,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -33,6 +34,8 @@
 #include "services/vision/core/observation.hpp"
 
 namespace cohelm::vision {
+
+class ColourMask;
 
 /// Which pixels are tape.
 struct TapeColour {
@@ -163,7 +166,8 @@ class TapeDetector {
   TapeEstimate measure(const Fit& fit, const TapePrior& prior) const;
 
   TapeParams params_;
-  cv::Mat hsv_, mask_, mask2_, sel_, kernel_;
+  std::shared_ptr<const ColourMask> colour_mask_;  ///< the colour window's table (shared)
+  cv::Mat mask_, sel_, kernel_;
 };
 
 }  // namespace cohelm::vision

@@ -22,6 +22,7 @@ extern "C" {
 
 #include "common/scenario/scenario.hpp"
 #include "services/vehicle_io/core/render/renderer.hpp"
+#include "services/vision/core/colour_mask.hpp"
 #include "services/vision/core/vision_pipeline.hpp"
 
 namespace {
@@ -120,14 +121,75 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   });
   vision::VisionPipeline every(cfg);
   std::int64_t t_ns = 0;
+  // A digest of every output of the first pass (FNV-1a over status, e2, e3, rho, confidence,
+  // rho_fit, tags): equal digests before and after a change mean the same observations, bit
+  // for bit.
+  std::uint64_t digest = 14695981039346656037ull;
+  const auto mix = [&](const void* p, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k)
+      digest = (digest ^ static_cast<const std::uint8_t*>(p)[k]) * 1099511628211ull;
+  };
+  std::size_t calls = 0;
   const Figures full = time_all(jpgs, repeats, [&](std::size_t i) {
-    sink += every.process(view(i), cam, 0.7, table, t_ns += 33'000'000).tag_ids.size();
+    const vision::Observation o = every.process(view(i), cam, 0.7, table, t_ns += 33'000'000);
+    if (calls++ < jpgs.size()) {
+      const double v[] = {o.e2_m,        o.e3_rad,       o.rho_1_m,  o.confidence,
+                          o.rho_fit_1_m, o.tape_width_m, o.fit_rms_m};
+      mix(v, sizeof v);
+      mix(&o.status, sizeof o.status);
+      for (int id : o.tag_ids) mix(&id, sizeof id);
+    }
+    sink += o.tag_ids.size();
   });
   cfg.tag_every_n_frames = 3;
   vision::VisionPipeline third(cfg);
   const Figures full3 = time_all(jpgs, repeats, [&](std::size_t i) {
     sink += third.process(view(i), cam, 0.7, table, t_ns += 33'000'000).tag_ids.size();
   });
+
+  // The stages of process() one by one, each as the core does it (the same parameters), on
+  // the same frames: where the time goes.
+  cv::Mat hsv, mask, mask2, opened, gray_out, dec;
+  const vision::TapeColour& col = cfg.tape.colour;
+  const double lo_h = std::fmod(col.hue_center_deg - col.hue_halfwidth_deg + 360.0, 360.0) * 256.0 / 360.0;
+  const double hi_h = std::fmod(col.hue_center_deg + col.hue_halfwidth_deg + 360.0, 360.0) * 256.0 / 360.0;
+  const Figures st_decode_reuse = time_all(jpgs, repeats, [&](std::size_t i) {
+    cv::imdecode(jpgs[i], cv::IMREAD_COLOR, &dec);
+    sink += static_cast<std::size_t>(dec.cols);
+  });
+  const Figures st_decode_gray = time_all(jpgs, repeats, [&](std::size_t i) {
+    sink += static_cast<std::size_t>(cv::imdecode(jpgs[i], cv::IMREAD_GRAYSCALE).cols);
+  });
+  const auto tb0 = Clock::now();
+  const vision::ColourMask table_once(cfg.tape.colour);
+  const double table_ms = std::chrono::duration<double, std::milli>(Clock::now() - tb0).count();
+  const Figures st_table = time_all(jpgs, repeats, [&](std::size_t i) { table_once.apply(bgrs[i], mask); });
+  const Figures st_hsv =
+      time_all(jpgs, repeats, [&](std::size_t i) { cv::cvtColor(bgrs[i], hsv, cv::COLOR_BGR2HSV_FULL); });
+  const Figures st_range = time_all(jpgs, repeats, [&](std::size_t i) {
+    cv::cvtColor(bgrs[i], hsv, cv::COLOR_BGR2HSV_FULL);
+    if (lo_h <= hi_h) {
+      cv::inRange(hsv, cv::Scalar(std::ceil(lo_h), col.sat_min, col.val_min),
+                  cv::Scalar(std::floor(hi_h), 255, 255), mask);
+    } else {
+      cv::inRange(hsv, cv::Scalar(std::ceil(lo_h), col.sat_min, col.val_min), cv::Scalar(255, 255, 255),
+                  mask);
+      cv::inRange(hsv, cv::Scalar(0, col.sat_min, col.val_min), cv::Scalar(std::floor(hi_h), 255, 255),
+                  mask2);
+      cv::bitwise_or(mask, mask2, mask);
+    }
+  });
+  const cv::Mat kernel =
+      cv::getStructuringElement(cv::MORPH_RECT, cv::Size(cfg.tape.open_px, cfg.tape.open_px));
+  const Figures st_open =
+      time_all(jpgs, repeats, [&](std::size_t) { cv::morphologyEx(mask, opened, cv::MORPH_OPEN, kernel); });
+  std::vector<std::vector<cv::Point>> contours;
+  const Figures st_contours = time_all(jpgs, repeats, [&](std::size_t) {
+    cv::Mat m = opened.clone();
+    cv::findContours(m, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  });
+  const Figures st_gray =
+      time_all(jpgs, repeats, [&](std::size_t i) { cv::cvtColor(bgrs[i], gray_out, cv::COLOR_BGR2GRAY); });
 
   std::printf(
       "\n%dx%d, %d frames x %d repeats (JPEG q85, mean %zu bytes); tape found in %d of %d runs\n", w, h,
@@ -147,8 +209,20 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   row("raw libapriltag (defaults, decimate 2)", raw_tags);
   row("tuned TagDetector (decimate 2, wb diff 20)", tuned_tags);
   row("tape detector on the full-size image", tape_fig);
+  std::printf("  stages of process(), each as the core runs it:\n");
+  row("  decode into a reused image (imdecode dst)", st_decode_reuse);
+  row("  decode straight to gray (IMREAD_GRAYSCALE)", st_decode_gray);
+  row("  BGR -> HSV_FULL (cvtColor)", st_hsv);
+  row("  BGR -> HSV + hue/sat/val window (inRange)", st_range);
+  row("  the same mask from the colour table (core)", st_table);
+  row("  3x3 opening (morphologyEx)", st_open);
+  row("  external contours (findContours, with a copy)", st_contours);
+  row("  BGR -> gray for the tags (cvtColor)", st_gray);
   row("process(): decode + tape + tags every frame", full);
   row("process(): decode + tape + tags every 3rd", full3);
+  std::printf("  colour table built once per window in %.1f ms\n", table_ms);
+  std::printf("  observations digest (tags every frame, first pass): %016llx\n",
+              static_cast<unsigned long long>(digest));
   std::printf("  process() / (decode + raw apriltag) = %.2f; tags found: raw %zu, tuned %zu\n",
               full.median_ms / (decode.median_ms + raw_tags.median_ms), n_raw, n_tuned);
   if (sink == 42) std::printf(" ");  // keeps the work observable

@@ -5,6 +5,7 @@ cohelm_test(unit_vision
     synthetic_scene.cpp
     decode_test.cpp
     tape_test.cpp
+    colour_mask_test.cpp
     pipeline_test.cpp
     upath_accuracy_test.cpp
     golden_test.cpp
