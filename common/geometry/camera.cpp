@@ -30,18 +30,6 @@ CameraModel CameraModel::from_fov(int width_px, int height_px, double hfov_rad, 
   return c;
 }
 
-Pixel project_body(const CameraModel& cam, Vec2 p_body, double h_m) {
-  const Vec2 d = p_body - cam.offset_body_m;
-  // Looking up: image right is the vehicle's left, image down is backward.
-  return {cam.cx_px + cam.fx_px * d.y / h_m, cam.cy_px - cam.fy_px * d.x / h_m};
-}
-
-Vec2 unproject_body(const CameraModel& cam, Pixel px, double h_m) {
-  const double xi = -(px.v - cam.cy_px) * h_m / cam.fy_px;
-  const double eta = (px.u - cam.cx_px) * h_m / cam.fx_px;
-  return cam.offset_body_m + Vec2{xi, eta};
-}
-
 Pixel project_world(const CameraModel& cam, const Pose2& q, Vec2 p_world, double h_m) {
   return project_body(cam, world_to_body(q, p_world), h_m);
 }

@@ -36,10 +36,18 @@ struct Pixel {
 };
 
 /// Body-frame surface point (relative to the vehicle origin) -> pixel, for a camera at
-/// distance h_m (> 0) below the surface.
-Pixel project_body(const CameraModel& cam, Vec2 p_body, double h_m);
+/// distance h_m (> 0) below the surface. Inline: vision's tape profiles call it per sample.
+inline Pixel project_body(const CameraModel& cam, Vec2 p_body, double h_m) {
+  const Vec2 d = p_body - cam.offset_body_m;
+  // Looking up: image right is the vehicle's left, image down is backward.
+  return {cam.cx_px + cam.fx_px * d.y / h_m, cam.cy_px - cam.fy_px * d.x / h_m};
+}
 /// Pixel -> body-frame surface point.
-Vec2 unproject_body(const CameraModel& cam, Pixel px, double h_m);
+inline Vec2 unproject_body(const CameraModel& cam, Pixel px, double h_m) {
+  const double xi = -(px.v - cam.cy_px) * h_m / cam.fy_px;
+  const double eta = (px.u - cam.cx_px) * h_m / cam.fx_px;
+  return cam.offset_body_m + Vec2{xi, eta};
+}
 /// World surface point -> pixel for a vehicle at pose q.
 Pixel project_world(const CameraModel& cam, const Pose2& q, Vec2 p_world, double h_m);
 /// Pixel -> world surface point.

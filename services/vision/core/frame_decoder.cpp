@@ -113,7 +113,7 @@ std::optional<JpegInfo> peek_jpeg(std::span<const std::uint8_t> d, std::string* 
   return std::nullopt;
 }
 
-DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim) {
+DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim, cv::Mat* reuse) {
   const std::span<const std::uint8_t> d = frame.data;
   if (d.empty()) return bad("empty frame");
   if (d.size() > lim.max_bytes) return bad("frame exceeds max_bytes: " + std::to_string(d.size()));
@@ -136,7 +136,13 @@ DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim) {
         const int mode = info->components == 1
                              ? (reduce ? cv::IMREAD_REDUCED_GRAYSCALE_2 : cv::IMREAD_GRAYSCALE)
                              : (reduce ? cv::IMREAD_REDUCED_COLOR_2 : cv::IMREAD_COLOR);
-        cv::Mat img = cv::imdecode(in, mode);
+        cv::Mat img;
+        if (reuse != nullptr) {
+          cv::imdecode(in, mode, reuse);
+          img = *reuse;
+        } else {
+          img = cv::imdecode(in, mode);
+        }
         if (img.empty()) return bad("JPEG decoder failed");
         out.scale = reduce ? 2 : 1;
         // libjpeg's scaled output rounds up.

@@ -68,6 +68,10 @@ struct DecodedFrame {
 };
 
 /// Validates and decodes one frame. Catches every exception from OpenCV.
-DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& limits);
+/// reuse (optional, owned by the caller): a JPEG is decoded into this image, whose buffer is
+/// kept from frame to frame when the size does not change (no allocation and no fresh pages
+/// per frame); the returned image then shares it, so it is valid until the next call with
+/// the same reuse.
+DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& limits, cv::Mat* reuse = nullptr);
 
 }  // namespace cohelm::vision

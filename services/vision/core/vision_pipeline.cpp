@@ -69,7 +69,7 @@ Observation VisionPipeline::process(const FrameView& frame, const geometry::Came
 
 Observation VisionPipeline::run(const FrameView& frame, const geometry::CameraModel& cam_in, double h_m,
                                 const TagTable& tags, std::int64_t t_ns) {
-  const DecodedFrame img = decode_frame(frame, config_.limits);
+  const DecodedFrame img = decode_frame(frame, config_.limits, &decoded_);
   if (!img.ok) return invalid(ObservationStatus::kBadFrame, img.reason);
   const cv::Mat& any = img.bgr.empty() ? img.gray : img.bgr;
   if (img.width_px != cam_in.width_px || img.height_px != cam_in.height_px) {

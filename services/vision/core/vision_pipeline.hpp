@@ -106,6 +106,7 @@ class VisionPipeline {
   VisionConfig config_;
   TapeDetector tape_;
   TagDetector tag_detector_;
+  cv::Mat decoded_;  ///< the decoded image's buffer, kept between frames
   cv::Mat gray_;
   std::uint64_t frames_{0};
   std::optional<std::int64_t> prior_t_ns_;

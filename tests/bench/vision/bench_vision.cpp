@@ -119,27 +119,31 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   const Figures tape_fig = time_all(jpgs, repeats, [&](std::size_t i) {
     tape_ok += tape.detect(bgrs[i], cam, 0.7, {}).status == vision::ObservationStatus::kOk ? 1 : 0;
   });
-  vision::VisionPipeline every(cfg);
-  std::int64_t t_ns = 0;
-  // A digest of every output of the first pass (FNV-1a over status, e2, e3, rho, confidence,
-  // rho_fit, tags): equal digests before and after a change mean the same observations, bit
-  // for bit.
+  // A digest of one pass with the default tag cadence (FNV-1a over status, e2, e3, rho,
+  // confidence, rho_fit, width, rms, tags): equal digests before and after a change mean the
+  // same observations, bit for bit.
   std::uint64_t digest = 14695981039346656037ull;
   const auto mix = [&](const void* p, std::size_t n) {
     for (std::size_t k = 0; k < n; ++k)
       digest = (digest ^ static_cast<const std::uint8_t*>(p)[k]) * 1099511628211ull;
   };
-  std::size_t calls = 0;
-  const Figures full = time_all(jpgs, repeats, [&](std::size_t i) {
-    const vision::Observation o = every.process(view(i), cam, 0.7, table, t_ns += 33'000'000);
-    if (calls++ < jpgs.size()) {
+  {
+    vision::VisionPipeline once(cfg);
+    std::int64_t t = 0;
+    for (std::size_t i = 0; i < jpgs.size(); ++i) {
+      const vision::Observation o = once.process(view(i), cam, 0.7, table, t += 33'000'000);
       const double v[] = {o.e2_m,        o.e3_rad,       o.rho_1_m,  o.confidence,
                           o.rho_fit_1_m, o.tape_width_m, o.fit_rms_m};
       mix(v, sizeof v);
       mix(&o.status, sizeof o.status);
       for (int id : o.tag_ids) mix(&id, sizeof id);
     }
-    sink += o.tag_ids.size();
+  }
+  cfg.tag_every_n_frames = 1;
+  vision::VisionPipeline every(cfg);
+  std::int64_t t_ns = 0;
+  const Figures full = time_all(jpgs, repeats, [&](std::size_t i) {
+    sink += every.process(view(i), cam, 0.7, table, t_ns += 33'000'000).tag_ids.size();
   });
   cfg.tag_every_n_frames = 3;
   vision::VisionPipeline third(cfg);
@@ -156,6 +160,9 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   const Figures st_decode_reuse = time_all(jpgs, repeats, [&](std::size_t i) {
     cv::imdecode(jpgs[i], cv::IMREAD_COLOR, &dec);
     sink += static_cast<std::size_t>(dec.cols);
+  });
+  const Figures st_decode_core = time_all(jpgs, repeats, [&](std::size_t i) {
+    sink += static_cast<std::size_t>(vision::decode_frame(view(i), cfg.limits).bgr.cols);
   });
   const Figures st_decode_gray = time_all(jpgs, repeats, [&](std::size_t i) {
     sink += static_cast<std::size_t>(cv::imdecode(jpgs[i], cv::IMREAD_GRAYSCALE).cols);
@@ -191,6 +198,34 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   const Figures st_gray =
       time_all(jpgs, repeats, [&](std::size_t i) { cv::cvtColor(bgrs[i], gray_out, cv::COLOR_BGR2GRAY); });
 
+  // The target (issue 13): process() within 1.5x of a bare decode of the same frame. Timed
+  // frame by frame, decode then process() back to back, so a loaded machine slows both alike.
+  vision::VisionPipeline paired(cfg);
+  std::vector<double> dec_ms, proc_ms;
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t i = 0; i < jpgs.size(); ++i) {
+      const auto t0 = Clock::now();
+      sink += static_cast<std::size_t>(cv::imdecode(jpgs[i], cv::IMREAD_COLOR).cols);
+      const auto t1 = Clock::now();
+      sink += paired.process(view(i), cam, 0.7, table, t_ns += 33'000'000).tag_ids.size();
+      const auto t2 = Clock::now();
+      dec_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      proc_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    }
+  }
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  // The mean of the fastest 90 %: the cost per frame without the preemptions of a loaded machine.
+  const auto mean = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    v.resize(std::max<std::size_t>(1, v.size() * 9 / 10));
+    double a = 0.0;
+    for (double x : v) a += x;
+    return a / static_cast<double>(v.size());
+  };
+
   std::printf(
       "\n%dx%d, %d frames x %d repeats (JPEG q85, mean %zu bytes); tape found in %d of %d runs\n", w, h,
       n_frames, repeats,
@@ -211,6 +246,7 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   row("tape detector on the full-size image", tape_fig);
   std::printf("  stages of process(), each as the core runs it:\n");
   row("  decode into a reused image (imdecode dst)", st_decode_reuse);
+  row("  decode_frame() (header checks + imdecode)", st_decode_core);
   row("  decode straight to gray (IMREAD_GRAYSCALE)", st_decode_gray);
   row("  BGR -> HSV_FULL (cvtColor)", st_hsv);
   row("  BGR -> HSV + hue/sat/val window (inRange)", st_range);
@@ -220,8 +256,14 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   row("  BGR -> gray for the tags (cvtColor)", st_gray);
   row("process(): decode + tape + tags every frame", full);
   row("process(): decode + tape + tags every 3rd", full3);
+  std::printf(
+      "  target process() (tags every 3rd) <= 1.5 x decode, paired frame by frame: median %.3f / %.3f ms = "
+      "%.2f, "
+      "mean of the fastest 90 %% %.3f / %.3f ms = %.2f\n",
+      median(proc_ms), median(dec_ms), median(proc_ms) / median(dec_ms), mean(proc_ms), mean(dec_ms),
+      mean(proc_ms) / mean(dec_ms));
   std::printf("  colour table built once per window in %.1f ms\n", table_ms);
-  std::printf("  observations digest (tags every frame, first pass): %016llx\n",
+  std::printf("  observations digest (%zu frames, tags every 3rd): %016llx\n", jpgs.size(),
               static_cast<unsigned long long>(digest));
   std::printf("  process() / (decode + raw apriltag) = %.2f; tags found: raw %zu, tuned %zu\n",
               full.median_ms / (decode.median_ms + raw_tags.median_ms), n_raw, n_tuned);
