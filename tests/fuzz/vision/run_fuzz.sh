@@ -18,6 +18,7 @@ mkdir -p "$WORK" "$(dirname "$OUT")"
 
 src=(
   "$here/fuzz_process.cpp"
+  "$repo/services/vision/core/colour_mask.cpp"
   "$repo/services/vision/core/frame_decoder.cpp"
   "$repo/services/vision/core/tape_detector.cpp"
   "$repo/services/vision/core/tag_detector.cpp"
