@@ -11,6 +11,8 @@ loop:
   rate_hz: 1000  # [100, 4000] Hz; haptic loop rate
   dt_max_s: 0.01  # [0.001, 0.1] s; longest time step one cycle advances the device by after a late wake-up
   rt_priority: 80  # [0, 99] 1; SCHED_FIFO priority of the loop thread; 0: normal scheduling (needs CAP_SYS_NICE when > 0)
+  nice: -10  # [-20, 19] 1; nice value of the loop thread under normal scheduling; 0: unchanged (below 0 needs CAP_SYS_NICE)
+  lock_memory: true  # true or false; mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) before the loop starts: no page faults from reclaim
   status_timeout_s: 0.5  # [0.05, 10] s; control/status older than this counts as no assistance for the simulated operator
 stick:
   inertia_kg_m2: 0.001  # [1e-05, 0.1] kg m^2; simulated stick: grip + shaft + rotor inertia

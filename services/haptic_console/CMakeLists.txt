@@ -22,7 +22,7 @@ cohelm_library(haptic_console_config
 
 # The node: threads, DDS I/O.
 cohelm_library(haptic_console_node
-  SOURCES console_node.cpp peer_watch.cpp
+  SOURCES console_node.cpp peer_watch.cpp loop_thread.cpp
   PUBLIC_LIBS haptic_console_config haptic_console_devices haptic_console_display cohelm_runtime cohelm_dds)
 
 cohelm_executable(haptic_console SOURCES main.cpp LIBS haptic_console_node)

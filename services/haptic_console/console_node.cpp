@@ -29,6 +29,7 @@
 #include "services/haptic_console/core/population.hpp"
 #include "services/haptic_console/core/rng.hpp"
 #include "services/haptic_console/hud_feed.hpp"
+#include "services/haptic_console/loop_thread.hpp"
 #include "services/haptic_console/peer_watch.hpp"
 
 namespace cohelm::haptic_console {
@@ -302,6 +303,9 @@ class ConsoleNode {
     loop_thread_ = std::thread([this] {
       // The default 50 us timer slack would make every wake-up that late; ask for none.
       prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+      const LoopThreadResult prep = prepare_loop_thread(cfg_.loop.nice, cfg_.loop.lock_memory);
+      nice_errno_.store(prep.nice_errno);
+      mlock_errno_.store(prep.mlock_errno);
       if (cfg_.loop.rt_priority > 0) {
         sched_param sp{};
         sp.sched_priority = cfg_.loop.rt_priority;
@@ -316,6 +320,22 @@ class ConsoleNode {
       }
       loop_state_.store(2);
     });
+  }
+
+  // What prepare_loop_thread() was denied: the loop runs on without it.
+  template <class Log>
+  void log_loop_thread(Log& log) {
+    if (const int e = nice_errno_.load(); e != 0) {
+      log.warn(
+          "nice {} for the haptic loop thread denied ({}): it competes with every other thread as they do",
+          cfg_.loop.nice, std::strerror(e));
+    } else if (cfg_.loop.nice != 0) {
+      log.info("haptic loop thread nice {}", cfg_.loop.nice);
+    }
+    if (const int e = mlock_errno_.load(); e != 0) {
+      log.warn("mlockall for the haptic loop denied ({}): pages may be reclaimed and fault in the loop",
+               std::strerror(e));
+    }
   }
 
   void join_loop() {
@@ -337,6 +357,7 @@ class ConsoleNode {
     } else if (cfg_.loop.rt_priority > 0) {
       log.info("haptic loop thread runs SCHED_FIFO priority {}", cfg_.loop.rt_priority);
     }
+    log_loop_thread(log);
     if (sim_ != nullptr && sim_->params().operator_enabled) {
       log.info(
           "simulated operator: participant {} of population {} (trial seed {}) until a TRIAL_START; "
@@ -729,6 +750,8 @@ class ConsoleNode {
   std::atomic<bool> loop_stop_{false};
   std::atomic<int> loop_state_{0};  // 0 starting, 1 running, 2 stopped, -1 failed
   std::atomic<int> rt_rc_{0};
+  std::atomic<int> nice_errno_{0};  // prepare_loop_thread(): 0 or the errno
+  std::atomic<int> mlock_errno_{0};
   std::string loop_error_;  // set before loop_state_ = -1
 
   std::optional<OperatorWorld> world_;

@@ -23,6 +23,12 @@ void describe(config::Binder& b, Config& c) {
         "longest time step one cycle advances the device by after a late wake-up");
   b.integer("loop.rt_priority", c.loop.rt_priority, 0, 99, "1",
             "SCHED_FIFO priority of the loop thread; 0: normal scheduling (needs CAP_SYS_NICE when > 0)");
+  b.integer(
+      "loop.nice", c.loop.nice, -20, 19, "1",
+      "nice value of the loop thread under normal scheduling; 0: unchanged (below 0 needs CAP_SYS_NICE)");
+  b.flag(
+      "loop.lock_memory", c.loop.lock_memory,
+      "mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) before the loop starts: no page faults from reclaim");
   b.num("loop.status_timeout_s", c.loop.status_timeout_s, 0.05, 10.0, "s",
         "control/status older than this counts as no assistance for the simulated operator");
 

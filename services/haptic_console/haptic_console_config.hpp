@@ -29,6 +29,13 @@ struct LoopParams {
   /// SCHED_FIFO priority of the loop thread; default 0 (normal scheduling), range [0, 99].
   /// Denied without CAP_SYS_NICE: the node warns and runs with normal scheduling.
   int rt_priority{0};
+  /// Nice value of the loop thread under normal scheduling (loop_thread.hpp); default -10,
+  /// range [-20, 19], 0 = unchanged. Below 0 needs CAP_SYS_NICE (or RLIMIT_NICE): else a
+  /// warning and the process's own nice value.
+  int nice{-10};
+  /// mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) before the loop starts; default true.
+  /// Denied (RLIMIT_MEMLOCK): a warning, and the loop runs unlocked.
+  bool lock_memory{true};
   /// control/status older than this counts as "no assistance" for the simulated operator;
   /// default 0.5, range [0.05, 10], s (control publishes at 50 Hz).
   double status_timeout_s{0.5};

@@ -70,7 +70,10 @@ measure() {
   fi
 }
 
-measure "normal scheduling   "
+# Baseline in the same run: normal scheduling without the loop thread's preparation
+# (loop_thread.hpp: nice, mlockall, stack), then with it (the defaults), then SCHED_FIFO.
+measure "normal, unprepared  " --set loop.rt_priority=0 --set loop.nice=0 --set loop.lock_memory=false
+measure "normal scheduling   " --set loop.rt_priority=0
 measure "SCHED_FIFO prio 80  " --set loop.rt_priority=80
 
 # The same with the operator display at its full rate (30 Hz, HUD on) on an X server of its
@@ -81,7 +84,7 @@ if command -v Xvfb >/dev/null 2>&1; then
   Xvfb ":$n" -screen 0 1280x1024x24 -nolisten tcp >/dev/null 2>&1 &
   pids+=($!)
   for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X$n" ] && break; sleep 0.1; done
-  DISPLAY=":$n" measure "display 30 Hz + HUD " --display --set display.rate_hz=30
+  DISPLAY=":$n" measure "display 30 Hz + HUD " --display --set display.rate_hz=30 --set loop.rt_priority=0
   drawn=$(grep -o "display: [0-9]* frames drawn, [0-9]* decode errors, longest draw [0-9.]* ms" "$LOGS/console.log" || true)
   if [ -n "$drawn" ]; then
     frames=$(echo "$drawn" | awk '{print $2}')
