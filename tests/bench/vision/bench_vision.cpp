@@ -1,7 +1,10 @@
 // Vision pipeline cost per frame, beside a bare JPEG decode and the raw libapriltag
 // detector on the same frames in the same run, at 640x480 and 1280x720. Frames: the
 // simulator's renderer along the u_path (JPEG q85, as vehicle_io sends them). Prints
-// median and p99 per stage and the ratios; one thread (the pipeline's design point).
+// median and p99 per stage and the ratios; one thread (the pipeline's design point). Then
+// each stage of process() as the core runs it, issue 13's target (process() within 1.5x of a
+// bare cv::imdecode, both timed back to back frame by frame, so load slows both alike), and
+// a digest of the observations of one pass (equal digests = the same outputs, bit for bit).
 //   bench_vision [frames=120] [repeats=3]
 #include <algorithm>
 #include <chrono>
