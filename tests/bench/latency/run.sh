@@ -92,4 +92,8 @@ print(f"target capture -> command p99 <= 10 ms: {tot['p99_ms']:.2f} ms "
       f"({'met' if tot['p99_ms'] <= 10 else 'NOT met'}; periodic {pe['capture -> control/command (total)']['p99_ms']:.2f} ms)")
 print(f"target observation -> command p99 <= 1 ms: {obs['p99_ms']:.2f} ms "
       f"({'met' if obs['p99_ms'] <= 1 else 'NOT met'}; periodic {pe['vision/path -> control/command']['p99_ms']:.2f} ms)")
+# One DDS hop plus control's step against the floor's spread in the same run: on a loaded
+# machine the round trip's own p99 moves by 10x between runs, so the ratio tells more.
+print(f"observation -> command p99 / floor p99 {obs['p99_ms'] / floor99_ms:.1f}, p50 / floor p50 "
+      f"{obs['p50_ms'] / floor_ms:.1f} (the hop is one way, the floor a round trip)")
 PYEOF
