@@ -26,90 +26,16 @@
 #include "common/dds/typed.hpp"
 #include "common/dds/waitset.hpp"
 #include "common/stickmap/guidance_range.hpp"
+#include "services/haptic_console/console_log.hpp"
 #include "services/haptic_console/core/population.hpp"
 #include "services/haptic_console/core/rng.hpp"
+#include "services/haptic_console/guidance_gate.hpp"
 #include "services/haptic_console/hud_feed.hpp"
 #include "services/haptic_console/loop_thread.hpp"
 #include "services/haptic_console/peer_watch.hpp"
+#include "services/haptic_console/wire_enums.hpp"
 
 namespace cohelm::haptic_console {
-
-// ---------------------------------------------------------------- messages
-
-std::optional<OperatorWorld> operator_world(const cohelm_mission_PathMap& m, std::string* why) {
-  if (!dds::all_finite(m)) {
-    if (why != nullptr) *why = "a field is not finite";
-    return std::nullopt;
-  }
-  std::vector<geometry::SegmentSpec> segments;
-  if (m.segments._buffer != nullptr)
-    for (std::uint32_t i = 0; i < m.segments._length; ++i)
-      segments.push_back({m.segments._buffer[i].length_m, m.segments._buffer[i].curvature_1_m});
-  std::vector<Gap> gaps;
-  for (std::uint32_t i = 0; i < m.gaps._length; ++i)
-    gaps.push_back({m.gaps._buffer[i].s_start_m, m.gaps._buffer[i].s_end_m});
-  std::vector<Target> targets;
-  for (std::uint32_t i = 0; i < m.targets._length; ++i) {
-    const cohelm_mission_Target& t = m.targets._buffer[i];
-    targets.push_back({{t.x_m, t.y_m}, t.radius_m, t.slits});
-  }
-  return operator_world({m.start_x_m, m.start_y_m, m.start_theta_rad}, segments, gaps, targets, why);
-}
-
-// ---------------------------------------------------------------- the loop
-
-ConsoleLoop::ConsoleLoop(Device& dev, const LoopParams& p)
-    : dev_(dev), p_(p), timing_(1.0 / p.rate_hz), clock_(p.rate_hz, &timing_), mode_(p.default_mode) {}
-
-LoopOutbox ConsoleLoop::cycle(double t_s, double dt_s, const LoopInbox& in) {
-  if (in.trial_seq != trial_seen_) {
-    trial_seen_ = in.trial_seq;
-    if (in.trial_mode != ModeRequest::kNone) mode_ = in.trial_mode;
-  }
-  DeviceInputs di;
-  di.t_s = t_s;
-  di.dt_s = std::isfinite(dt_s) ? std::clamp(dt_s, 0.0, p_.dt_max_s) : 0.0;
-  di.guidance = in.guidance;
-  di.truth = in.truth;
-  if (in.status && t_s - in.status->received_s <= p_.status_timeout_s) {
-    di.assist.mode = in.status->mode;
-    di.assist.active = in.status->active;
-    di.assist.reason = in.status->reason;
-  } else {
-    di.assist.mode = mode_ == ModeRequest::kCc ? ControlMode::kCooperative : ControlMode::kManual;
-    di.assist.active = false;
-    di.assist.reason = AssistReason::kPathStale;
-  }
-  if (in.guidance) di.assist.phi_d_rad = in.guidance->phi_d_rad;
-
-  LoopOutbox o;
-  o.dev = dev_.step(di);
-  // An odd number of presses since the last cycle flips the request.
-  if (((o.dev.mode_toggles - toggles_seen_) & 1U) != 0U) {
-    mode_ = mode_ == ModeRequest::kCc ? ModeRequest::kMc : ModeRequest::kCc;
-  }
-  toggles_seen_ = o.dev.mode_toggles;
-  o.cycle = ++cycles_;
-  o.t_s = t_s;
-  o.mode_request = mode_;
-  o.window_period_max_ms = clock_.window_period_max_ms();
-  o.window_work_max_ms = clock_.window_work_max_ms();
-  o.overruns = clock_.stats().overruns;
-  return o;
-}
-
-void ConsoleLoop::run(const std::atomic<bool>& stop, Latest<LoopInbox>& in, Latest<LoopOutbox>& out) {
-  dev_.start();
-  started_.store(true, std::memory_order_release);
-  clock_.restart();
-  while (!stop.load(std::memory_order_relaxed)) {
-    const std::int64_t wake = clock_.wait();
-    in.read();
-    out.write(cycle(1e-9 * static_cast<double>(wake), clock_.last_period_s(), in.current()));
-    clock_.done();
-  }
-  dev_.stop();
-}
 
 // ---------------------------------------------------------------- the node
 
@@ -126,34 +52,7 @@ using ImageMsg = cohelm_camera_CameraImage;
 using PathMsg = cohelm_perception_PathObservation;
 using VehicleMsg = cohelm_vehicle_VehicleState;
 
-// The console's mirrors of the IDL enums (devices/device.hpp, core/sim_operator.hpp) are
-// cast to and from the wire: every enumerator is pinned here, and the counts match.
-static_assert(static_cast<int>(ModeRequest::kNone) == cohelm_input_MODE_REQUEST_NONE);
-static_assert(static_cast<int>(ModeRequest::kMc) == cohelm_input_MODE_REQUEST_MC);
-static_assert(static_cast<int>(ModeRequest::kCc) == cohelm_input_MODE_REQUEST_CC);
-static_assert(msgs::EnumInfo<cohelm_input_ModeRequest>::names.size() == 3);
-static_assert(static_cast<int>(ControlMode::kManual) == cohelm_control_MODE_MC);
-static_assert(static_cast<int>(ControlMode::kCooperative) == cohelm_control_MODE_CC);
-static_assert(msgs::EnumInfo<cohelm_control_Mode>::names.size() == 2);
-static_assert(static_cast<int>(AssistReason::kActive) == cohelm_control_ASSIST_ACTIVE);
-static_assert(static_cast<int>(AssistReason::kManualMode) == cohelm_control_ASSIST_MANUAL_MODE);
-static_assert(static_cast<int>(AssistReason::kPathInvalid) == cohelm_control_ASSIST_PATH_INVALID);
-static_assert(static_cast<int>(AssistReason::kPathStale) == cohelm_control_ASSIST_PATH_STALE);
-static_assert(static_cast<int>(AssistReason::kOperatorOff) == cohelm_control_ASSIST_OPERATOR_OFF);
-static_assert(static_cast<int>(AssistReason::kDeadman) == cohelm_control_ASSIST_DEADMAN);
-static_assert(static_cast<int>(AssistReason::kNoVehicle) == cohelm_control_ASSIST_NO_VEHICLE);
-static_assert(msgs::EnumInfo<cohelm_control_AssistReason>::names.size() == 7);
-
-template <class E>
-std::string_view enum_name(E v, std::size_t prefix) {
-  const auto& names = msgs::EnumInfo<E>::names;
-  const auto i = static_cast<std::size_t>(v);
-  return i < names.size() ? names[i].substr(prefix) : std::string_view("?");
-}
-
-std::string_view mode_request_name(ModeRequest m) {
-  return enum_name(static_cast<cohelm_input_ModeRequest>(m), 13);  // drop "MODE_REQUEST_"
-}
+// The wire enums and their names: wire_enums.hpp.
 
 using dds::set_text;
 using dds::text_of;
@@ -196,6 +95,8 @@ class ConsoleNode {
         status_r_(pp_, cfg.topics.control_status, profile_of(dds::topics::kControlStatus), cfg.qos),
         // Keyless: every writer's events share one instance, so keep several between takes.
         trial_r_(pp_, cfg.topics.trial_event, profile_of(dds::topics::kTrialEvent), cfg.qos, true, 16),
+        // The arm chord's meaning (arm or disarm) follows the vehicle's state; the HUD shows it.
+        vehicle_r_(pp_, cfg.topics.vehicle_state, profile_of(dds::topics::kVehicleState), cfg.qos),
         input_w_(pp_, cfg.topics.operator_input, profile_of(dds::topics::kOperatorInput), cfg.qos),
         ws_(pp_) {
     if (sim_ != nullptr && sim_->params().operator_enabled) {
@@ -206,7 +107,6 @@ class ConsoleNode {
     if (cfg.display) {
       image_r_.emplace(pp_, cfg.topics.camera_image, profile_of(dds::topics::kCameraImage), cfg.qos);
       path_r_.emplace(pp_, cfg.topics.vision_path, profile_of(dds::topics::kVisionPath), cfg.qos);
-      vehicle_r_.emplace(pp_, cfg.topics.vehicle_state, profile_of(dds::topics::kVehicleState), cfg.qos);
       recorder_watch_.emplace(pp_, "cohelm/recorder");  // HUD: is a recorder on the bus?
     }
     ws_.attach(ctx.stop_condition(), 0);
@@ -218,7 +118,7 @@ class ConsoleNode {
     if (map_r_) ws_.attach(map_r_->data_condition(), cookie++);
     if (image_r_) ws_.attach(image_r_->data_condition(), cookie++);
     if (path_r_) ws_.attach(path_r_->data_condition(), cookie++);
-    if (vehicle_r_) ws_.attach(vehicle_r_->data_condition(), cookie++);
+    ws_.attach(vehicle_r_.data_condition(), cookie++);
     trial_.participant = cfg.participant;
     trial_.population_seed = static_cast<std::uint64_t>(cfg.population_seed);
     trial_.trial_seed = static_cast<std::uint64_t>(cfg.trial_seed);
@@ -282,13 +182,14 @@ class ConsoleNode {
   std::unique_ptr<Device> make_device() {
     const ConsoleParams cp = console_params(cfg_);
     if (cfg_.device == "sdl") {
-      auto d = std::make_unique<SdlDevice>(cfg_.sdl, cp.haptic, cp.speed, cp.yaw);
+      auto d = std::make_unique<SdlDevice>(cfg_.sdl, cp.haptic, cp.speed, cp.yaw, cfg_.buttons);
       sdl_ = d.get();
       return d;
     }
     SimDeviceParams sp = cfg_.sim;
     sp.operator_enabled = cfg_.hand == "operator";
-    auto d = std::make_unique<SimDevice>(cp, sp);
+    sp.button_script = button_script_of(cfg_);
+    auto d = std::make_unique<SimDevice>(cp, sp, cfg_.buttons);
     sim_ = d.get();
     return d;
   }
@@ -394,7 +295,14 @@ class ConsoleNode {
       const std::string_view bad =
           stickmap::guidance_out_of_range(m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.blend);
       if (!bad.empty()) return drop(Fault::kGuidance, "out-of-range " + std::string(bad), now_s);
-      inbox_.guidance = GuidanceSample{t, m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.active, m.blend};
+      // No pull from a stick map other than the console's (guidance_gate.hpp).
+      const bool accepted = guidance_gate_.admit(m, t, ctx_.log());
+      model_.hud.guidance_refused = guidance_gate_.refused();
+      if (accepted) {
+        inbox_.guidance = GuidanceSample{t, m.phi_d_rad, m.kp_n_rad, m.kd_n_s_rad, m.active, m.blend};
+      } else {
+        inbox_.guidance.reset();
+      }
       hud_seen(model_.hud, HudTopic::kGuidance, t);
     });
     status_r_.take_each([&](const StatusMsg& m, const dds_sample_info_t&) {
@@ -447,36 +355,19 @@ class ConsoleNode {
         }
       });
     }
-    if (vehicle_r_) {
-      vehicle_r_->take_each([&](const VehicleMsg& m, const dds_sample_info_t&) {
-        if (!dds::all_finite(m) || !(m.camera_distance_m > 0.0))
-          return drop(Fault::kVehicle, "non-finite field or camera distance <= 0", now_s);
-        model_.has_camera_distance = true;
-        model_.camera_distance_m = m.camera_distance_m;
-        hud_vehicle(model_.hud, m, now_s);
-      });
-    }
+    vehicle_r_.take_each([&](const VehicleMsg& m, const dds_sample_info_t&) {
+      if (!dds::all_finite(m) || !(m.camera_distance_m > 0.0))
+        return drop(Fault::kVehicle, "non-finite field or camera distance <= 0", now_s);
+      inbox_.vehicle = VehicleArmSample{now_s, m.armed};
+      model_.has_camera_distance = true;
+      model_.camera_distance_m = m.camera_distance_m;
+      hud_vehicle(model_.hud, m, now_s);
+    });
   }
 
   void on_image(const ImageMsg& m, double now_s) {
-    const bool enc_ok =
-        m.encoding >= cohelm_camera_ENCODING_JPEG && m.encoding <= cohelm_camera_ENCODING_BGR8;
-    if (!enc_ok || m.width == 0 || m.height == 0 || m.data._length == 0 || !dds::all_finite(m) ||
-        !(m.fx_px > 0.0) || !(m.fy_px > 0.0))
+    if (!camera_frame_of(m, now_s, frame_))
       return drop(Fault::kImage, "bad encoding, size or intrinsics", now_s);
-    frame_.data.assign(m.data._buffer, m.data._buffer + m.data._length);
-    frame_.encoding = static_cast<CameraFrame::Encoding>(m.encoding);
-    frame_.width_px = m.width;
-    frame_.height_px = m.height;
-    frame_.camera.width_px = m.width;
-    frame_.camera.height_px = m.height;
-    frame_.camera.fx_px = m.fx_px;
-    frame_.camera.fy_px = m.fy_px;
-    frame_.camera.cx_px = m.cx_px;
-    frame_.camera.cy_px = m.cy_px;
-    frame_.camera.offset_body_m = {m.offset_xi_m, m.offset_eta_m};
-    frame_.seq = m.seq;
-    frame_.received_s = now_s;
     feed_.put_frame(frame_);
     // HUD: the video's rate and latency (capture stamp to receipt, both CLOCK_REALTIME).
     video_meter_.add(now_s, static_cast<double>(dds::now_ns() - m.stamp_ns) * 1e-9);
@@ -512,12 +403,13 @@ class ConsoleNode {
            now_s);
     }
     const std::string detail = text_of(m.detail);
-    if (const auto seeds = parse_trial_detail(detail)) {
+    if (const auto seeds = trial_seeds(m.seeds_set, m.population_seed, m.trial_seed, detail)) {
       t.population_seed = seeds->population_seed;
       t.trial_seed = seeds->trial_seed;
     } else {
       drop(Fault::kEvent,
-           "TRIAL_START detail '" + detail + "' lacks population_seed=S trial_seed=T: keeping the seeds",
+           "TRIAL_START has no seeds (seeds_set false, detail '" + detail +
+               "' lacks population_seed=S trial_seed=T): keeping the seeds",
            now_s);
     }
     trial_ = t;
@@ -575,29 +467,14 @@ class ConsoleNode {
     msg.mode_request = static_cast<cohelm_input_ModeRequest>(o.mode_request);
     msg.device_ok = o.dev.device_ok;
     msg.hand_force_n = o.dev.hand_force_n;
+    msg.arm_request = static_cast<cohelm_input_ArmRequest>(o.dev.arm_request);
+    msg.arm_request_count = o.dev.arm_requests;
+    msg.marker_count = o.dev.markers;
+    msg.speed_gain = o.dev.speed_gain;
     if (!input_w_.write(msg)) drop(Fault::kWrite, "operator/input write failed", now_s);
     log_changes(o);
     if (display_) {
-      model_.t_s = now_s;
-      model_.phi_y_rad = o.dev.phi_y_rad;
-      model_.phi_d_rad = o.dev.haptic.phi_d_rad;
-      model_.guidance_weight = o.dev.haptic.weight;
-      model_.guidance_fresh = o.dev.haptic.guidance_fresh;
-      model_.speed_m_s = o.dev.speed_m_s;
-      model_.stick_x = o.dev.stick_x;
-      model_.device_ok = o.dev.device_ok;
-      model_.armed = o.dev.armed;
-      model_.assist_off = o.dev.assist_off;
-      model_.mode_request = mode_request_name(o.mode_request);
-      // HUD: the console's own state and the video statistics.
-      model_.hud.phi_y_rad = o.dev.phi_y_rad;
-      model_.hud.phi_d_rad = o.dev.haptic.phi_d_rad;
-      model_.hud.guidance_weight = o.dev.haptic.weight;
-      model_.hud.guidance_fresh = o.dev.haptic.guidance_fresh;
-      model_.hud.phi_max_rad = cfg_.stick_map.phi_max_rad;
-      model_.hud.device_ok = o.dev.device_ok;
-      model_.hud.input_armed = o.dev.armed;
-      model_.hud.assist_off_held = o.dev.assist_off;
+      put_loop_output(model_, o, now_s, cfg_.stick_map.phi_max_rad);
       model_.hud.video = video_meter_.stats(now_s);
       model_.hud.path_valid = path_meter_.stats(now_s);
       model_.hud.path_reject = now_s - path_reject_s_ <= 2.0 ? path_reject_ : std::string();
@@ -614,21 +491,7 @@ class ConsoleNode {
     last_out_ = o;
   }
 
-  void log_changes(const LoopOutbox& o) {
-    auto& log = ctx_.log();
-    const bool first = last_out_.cycle == 0;
-    if (first || o.mode_request != last_out_.mode_request)
-      log.info("mode request {}", mode_request_name(o.mode_request));
-    if (first || o.dev.device_ok != last_out_.dev.device_ok)
-      log.info(o.dev.device_ok ? "device ok" : "device missing: zero input, device_ok false");
-    if (!first && o.dev.armed != last_out_.dev.armed)
-      log.info(o.dev.armed ? "input armed" : "input disarmed: zero input");
-    if (o.dev.haptic.guidance_fresh != last_out_.dev.haptic.guidance_fresh) {
-      log.info(o.dev.haptic.guidance_fresh ? "guidance fresh" : "guidance stale or absent: centring only");
-    }
-    if (!first && o.dev.assist_off != last_out_.dev.assist_off)
-      log.info(o.dev.assist_off ? "assist-off button held" : "assist-off button released");
-  }
+  void log_changes(const LoopOutbox& o) { log_output_changes(ctx_.log(), o, last_out_); }
 
   void publish_recognitions() {
     RecognitionEvent e;
@@ -642,6 +505,9 @@ class ConsoleNode {
       ev.trial_index = t.trial_index;
       ev.participant = t.participant;
       set_text(ev.mode, t.mode);
+      ev.seeds_set = true;  // the judging participant's seeds
+      ev.population_seed = t.population_seed;
+      ev.trial_seed = t.trial_seed;
       ev.value = static_cast<std::int32_t>(e.target);
       char detail[64];
       std::snprintf(detail, sizeof detail, "judged=%d correct=%d", e.judged_slits, e.correct ? 1 : 0);
@@ -657,37 +523,7 @@ class ConsoleNode {
     }
   }
 
-  void log_sdl_events() {
-    auto& log = ctx_.log();
-    SdlEvent e;
-    while (sdl_->pop_event(e)) {
-      switch (e.kind) {
-        case SdlEvent::Kind::kConnected:
-          log.info("joystick connected: '{}'", e.text);
-          break;
-        case SdlEvent::Kind::kRemoved:
-          log.warn("joystick {}: input zeroed, force released, waiting for it to come back", e.text);
-          break;
-        case SdlEvent::Kind::kForceFeedback:
-          log.info("force feedback on '{}' (constant effect, {} N at full level)", e.text,
-                   cfg_.sdl.force_max_n);
-          break;
-        case SdlEvent::Kind::kNoForceFeedback:
-          if (!no_ff_warned_) {
-            no_ff_warned_ = true;
-            log.warn("no force feedback ({}): running as a plain joystick, no guidance force", e.text);
-          }
-          break;
-        case SdlEvent::Kind::kError:
-          log.error("SDL: {}", e.text);
-          break;
-      }
-    }
-    if (sdl_->arm_refused() != arm_refused_) {
-      arm_refused_ = sdl_->arm_refused();
-      log.warn("arm refused: centre both axes first");
-    }
-  }
+  void log_sdl_events() { log_device_events(ctx_.log(), *sdl_, cfg_.sdl, no_ff_warned_); }
 
   void log_stats() {
     const LoopOutbox& o = outbox_box_.current();
@@ -696,33 +532,7 @@ class ConsoleNode {
         o.window_period_max_ms, o.window_work_max_ms, o.overruns);
   }
 
-  void log_summary() {
-    const LoopTiming::Summary s = loop_.timing().summary();
-    ctx_.log().info(
-        "haptic loop statistics: {} cycles at {:.3f} ms: period p50 {:.4f} ms p99 {:.4f} ms max {:.4f} ms "
-        "min {:.4f} "
-        "ms; wake-up lateness p50 {:.4f} ms p99 {:.4f} ms max {:.4f} ms; work p50 {:.4f} ms p99 {:.4f} ms "
-        "max {:.4f} "
-        "ms; {} overruns, {} periods over 1.5x",
-        s.cycles, s.nominal_ms, s.period_p50_ms, s.period_p99_ms, s.period_max_ms, s.period_min_ms,
-        s.late_p50_ms, s.late_p99_ms, s.late_max_ms, s.work_p50_ms, s.work_p99_ms, s.work_max_ms, s.overruns,
-        s.long_periods);
-    if (sdl_ != nullptr) {
-      const SdlTimings& t = sdl_->timings();
-      const auto polls = t.polls.load();
-      const auto updates = t.updates.load();
-      ctx_.log().info(
-          "SDL ({}): {} polls, mean {:.1f} us, max {:.1f} us; {} effect updates, mean {:.1f} us, max {:.1f} "
-          "us",
-          cfg_.sdl.io_thread ? "device thread" : "loop thread", polls,
-          polls > 0 ? t.poll_sum_us.load() / static_cast<double>(polls) : 0.0, t.poll_max_us.load(), updates,
-          updates > 0 ? t.update_sum_us.load() / static_cast<double>(updates) : 0.0, t.update_max_us.load());
-    }
-    if (display_) {
-      ctx_.log().info("display: {} frames drawn, {} decode errors, longest draw {:.1f} ms",
-                      display_->frames_drawn(), display_->decode_errors(), display_->draw_max_ms());
-    }
-  }
+  void log_summary() { log_loop_summary(ctx_.log(), loop_.timing(), sdl_, cfg_.sdl, display_.get()); }
 
   runtime::Context& ctx_;
   const Config& cfg_;
@@ -734,11 +544,11 @@ class ConsoleNode {
   dds::Reader<GuidanceMsg> guidance_r_;
   dds::Reader<StatusMsg> status_r_;
   dds::Reader<EventMsg> trial_r_;
+  dds::Reader<VehicleMsg> vehicle_r_;
   std::optional<dds::Reader<TruthMsg>> truth_r_;
   std::optional<dds::Reader<MapMsg>> map_r_;
   std::optional<dds::Reader<ImageMsg>> image_r_;
   std::optional<dds::Reader<PathMsg>> path_r_;
-  std::optional<dds::Reader<VehicleMsg>> vehicle_r_;
   dds::Writer<InputMsg> input_w_;
   std::optional<dds::Writer<EventMsg>> event_w_;
   dds::WaitSet ws_;
@@ -772,6 +582,7 @@ class ConsoleNode {
   bool display_failed_logged_{false};
 
   runtime::BurstLimiter<Fault> faults_{cfg_.fault_log_quiet_s};
+  GuidanceGate guidance_gate_{cfg_.stick_map, cfg_.fault_log_quiet_s};
   std::uint64_t dropped_{0};
   std::uint32_t seq_{0};
   std::uint64_t last_cycle_{0};
@@ -779,7 +590,6 @@ class ConsoleNode {
   LoopOutbox last_out_;
   std::uint64_t recognitions_dropped_{0};
   bool no_ff_warned_{false};
-  std::uint32_t arm_refused_{0};
 };
 
 }  // namespace

@@ -10,6 +10,12 @@ Hops (each row of the table), matched by the frame a sample came from:
 
 - capture -> camera/image at the recorder: CameraImage.recv_ns - stamp_ns (render/encode
   and DDS to one subscriber; the sim's capture is the time of the state it renders)
+- capture -> camera/image published (render, encode): CameraImage.src_ns - stamp_ns, where
+  src_ns is the DDS source timestamp the writer's dds_write took (the recorder keeps it as
+  the last column since this was added; older recordings lack the three src_ns hops)
+- camera/image published -> at the recorder: recv_ns - src_ns
+- camera/image published -> received by vision: PathObservation.frame_recv_ns minus the
+  src_ns of its frame (matched by stamp and seq)
 - capture -> received by vision: PathObservation.frame_recv_ns - frame_stamp_ns
 - vision: received -> vision/path published: stamp_ns - frame_recv_ns (decode, tape, tags)
 - vision/path -> control/command: the first command carrying the observation's frame
@@ -88,6 +94,10 @@ def _first_by_key(keys: np.ndarray, values: np.ndarray) -> dict:
 
 def hops(rec: Path) -> list[Hop]:
     cam = read_columns(rec / "camera_image.csv", ("recv_ns", "stamp_ns"))
+    try:
+        cam_src = read_columns(rec / "camera_image.csv", ("stamp_ns", "seq", "src_ns"))
+    except LatencyError:
+        cam_src = None  # recorded before the recorder kept the source timestamp
     obs = read_columns(rec / "vision_path.csv", ("stamp_ns", "frame_stamp_ns", "frame_seq", "frame_recv_ns"))
     cmd = read_columns(rec / "control_command.csv", ("stamp_ns", "seq", "frame_stamp_ns", "frame_seq"))
     gd = read_columns(rec / "control_guidance.csv", ("recv_ns", "stamp_ns"))
@@ -96,6 +106,18 @@ def hops(rec: Path) -> list[Hop]:
 
     out = [Hop("capture -> camera/image at the recorder", (cam["recv_ns"] - cam["stamp_ns"]) * ms)]
     got = (obs["frame_recv_ns"] > 0) & (obs["frame_stamp_ns"] > 0)
+    if cam_src is not None:
+        ok = cam_src["src_ns"] > 0
+        out.append(Hop("capture -> camera/image published (render, encode)",
+                       (cam_src["src_ns"] - cam_src["stamp_ns"])[ok] * ms))
+        out.append(Hop("camera/image published -> at the recorder", (cam["recv_ns"] - cam_src["src_ns"])[ok] * ms))
+        src_of = {(st, sq): src for st, sq, src in zip(cam_src["stamp_ns"].tolist(), cam_src["seq"].tolist(),
+                                                       cam_src["src_ns"].tolist()) if src > 0}
+        to_vision = [r - src_of[(st, sq)] for st, sq, r, g in zip(obs["frame_stamp_ns"].tolist(),
+                                                                   obs["frame_seq"].tolist(),
+                                                                   obs["frame_recv_ns"].tolist(), got.tolist())
+                     if g and (st, sq) in src_of]
+        out.append(Hop("camera/image published -> received by vision", np.asarray(to_vision, dtype=np.float64) * ms))
     out.append(Hop("capture -> received by vision", (obs["frame_recv_ns"] - obs["frame_stamp_ns"])[got] * ms))
     out.append(Hop("vision: received -> vision/path", (obs["stamp_ns"] - obs["frame_recv_ns"])[got] * ms))
 
@@ -140,6 +162,35 @@ def hops(rec: Path) -> list[Hop]:
     out.append(Hop("capture -> control/command (total)", np.asarray(cap_to_cmd, dtype=np.float64) * ms))
     out.append(Hop("capture -> applied (total)", np.asarray(cap_to_applied, dtype=np.float64) * ms))
     return out
+
+
+def markers(rec: Path) -> list[tuple[int, int]]:
+    """The pilot's markers (issue 20): (marker number, recv_ns) of each operator/input sample
+    where marker_count steps up. Empty when the recording has no operator/input, or one from
+    a build before the field (no marker_count column)."""
+    path = rec / "operator_input.csv"
+    try:
+        cols = read_columns(path, ("recv_ns", "marker_count"))
+    except LatencyError:
+        return []
+    out = []
+    last = None
+    for t, n in zip(cols["recv_ns"], cols["marker_count"]):
+        if last is not None and n > last:
+            out.append((int(n), int(t)))
+        last = n if last is None else max(last, n)
+    return out
+
+
+def markers_line(rec: Path, t0_ns: int | None = None) -> str:
+    """'markers: none' or 'markers: 2 (#1 at 12.30 s, #2 at 15.10 s)', seconds from t0_ns
+    (default: the first operator/input sample)."""
+    m = markers(rec)
+    if not m:
+        return "markers: none\n"
+    if t0_ns is None:
+        t0_ns = int(read_columns(rec / "operator_input.csv", ("recv_ns",))["recv_ns"][0])
+    return f"markers: {len(m)} (" + ", ".join(f"#{n} at {(t - t0_ns) * 1e-9:.2f} s" for n, t in m) + ")\n"
 
 
 def table(hop_list: list[Hop]) -> str:
