@@ -32,12 +32,19 @@ void describe(config::Binder& b, Config& c) {
   b.positive("law.alpha_1_m", p.alpha_1_m, 50.0, "1/m",
              "alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path");
   b.positive("law.beta_max_rad", p.beta_max_rad, 1.5, "rad", "limit of |beta|");
-  // issue 15: lateral drift (water current) compensation
+  // issue 15: water current estimate and compensation
   b.num("law.drift_gain_1_s2", p.drift_gain_1_s2, 0.0, 5.0, "1/s^2",
-        "k_d of the lateral drift estimate d' = -k_d e2, commanded as v_eta -= d (0: off, the paper's law)");
-  b.num("law.drift_max_m_s", p.drift_max_m_s, 0.0, 1.0, "m/s", "clamp of |d|");
+        "k_d of the water current estimate w' = (k_d/K2) R(theta) phi(e2, e3, rho), both components, "
+        "commanded as v -= R(theta)^T w (0: off, the paper's law)");
+  b.num("law.drift_max_m_s", p.drift_max_m_s, 0.0, 1.0, "m/s", "clamp of |w|");
   b.num("law.drift_min_speed_m_s", p.drift_min_speed_m_s, 0.0, 1.0, "m/s",
-        "d adapts only while |V| is at least this (not observable when hovering)");
+        "w adapts only while |V| is at least this (not observable when hovering)");
+  b.num(
+      "law.drift_along_gain", p.drift_along_gain, 0.0, 1.0, "1",
+      "kappa: weight of the e3 rho term in the along-track part of the current estimate (1: full gradient)");
+  b.num("law.drift_hold_s", p.drift_hold_s, 0.0, 120.0, "s",
+        "CC: the current compensation stays applied this long while the path is invalid or stale (a gap), "
+        "then fades out");
   b.flag("law.curvature_feedforward", p.curvature_feedforward,
          "add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)");
   b.num(

@@ -216,7 +216,7 @@ class ControlNode {
     vehicle_r_.take_each([&](const VehicleMsg& m, const dds_sample_info_t&) {
       const InputCheck c = first_bad_field(m);
       if (!c.ok()) return drop(Source::kVehicle, c, now_s);
-      in_.vehicle = VehicleSample{recv_ns};
+      in_.vehicle = VehicleSample{recv_ns, m.yaw_rad};
     });
     mission_r_.take_each([&](const MissionMsg& m, const dds_sample_info_t&) {
       InputCheck c = first_bad_field(m);

@@ -90,7 +90,9 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
     // Dead man: everything zero at once, and any later re-engagement starts from w_b = 0.
     sigma_ = 0.0;
     source_ = LawSource::kNone;
-    drift_m_s_ = 0.0;
+    current_m_s_ = {};
+    sigma_current_ = 0.0;
+    current_hold_s_ = 0.0;
     out.command.mode = mode_;
     out.status.mode = mode_;
     out.status.reason = AssistReason::kDeadman;
@@ -100,13 +102,18 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
   const Mode mode_before = mode_;
   if (op.mode_request == ModeRequest::kMc) mode_ = Mode::kMc;
   if (op.mode_request == ModeRequest::kCc) mode_ = Mode::kCc;
-  if (mode_ != mode_before) drift_m_s_ = 0.0;  // issue 15: a new trial, a new estimate
+  if (mode_ != mode_before) {  // issue 15: a new trial, a new estimate
+    current_m_s_ = {};
+    sigma_current_ = 0.0;
+    current_hold_s_ = 0.0;
+  }
   const double V = op.speed_m_s;
 
   const bool path_fresh =
       in.path && check_path(*in.path, p).ok() && fresh(in.path->stamp_ns, now_ns, p.path_timeout_s);
   const bool path_usable = path_fresh && in.path->valid;
   const bool vehicle_ok = in.vehicle && fresh(in.vehicle->stamp_ns, now_ns, p.vehicle_timeout_s);
+  if (vehicle_ok && std::isfinite(in.vehicle->yaw_rad)) yaw_rad_ = in.vehicle->yaw_rad;
 
   AssistReason reason = AssistReason::kActive;
   if (mode_ == Mode::kMc) {
@@ -149,14 +156,30 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
     law_in.speed_m_s = V;
   }
   const double wb = blend_profile(sigma_);
-  // issue 15: the drift estimate adapts on live errors while the assistance acts, and is
-  // held otherwise.
-  if (source_ == LawSource::kLive && wanted) drift_m_s_ = drift_update(drift_m_s_, law_in.e2_m, V, dt_s, p);
+  // issue 15: the current estimate adapts on live errors while the assistance acts, and is
+  // held otherwise. Its compensation blends in with the assistance, stays through a path
+  // gap or a stale path in CC for at most drift_hold_s (the water does not change with the
+  // tape: without it a head-on current stalls the vehicle in the gap), and fades out
+  // like the assistance in MC, with the assistance-off button and without a vehicle.
+  if (wanted) {
+    current_hold_s_ = 0.0;
+    sigma_current_ = sigma_current_ + up > 1.0 - kSigmaSnap ? 1.0 : sigma_current_ + up;
+  } else if (mode_ == Mode::kCc &&
+             (reason == AssistReason::kPathStale || reason == AssistReason::kPathInvalid) &&
+             current_hold_s_ + dt_s <= p.drift_hold_s) {
+    current_hold_s_ += dt_s;
+  } else {
+    sigma_current_ = sigma_current_ - down < kSigmaSnap ? 0.0 : sigma_current_ - down;
+  }
+  if (source_ == LawSource::kLive && wanted)
+    current_m_s_ = current_update(current_m_s_, law_in, yaw_rad_, dt_s, p);
+  const double wc = quintic_step(sigma_current_);
+  const geometry::Vec2 c_body = current_in_body(current_m_s_, yaw_rad_);
 
   const double beta = wb * law.beta_rad;
-  double v_xi = V * std::cos(beta);
-  // Applied with the blend like beta: without assistance no lateral motion is commanded.
-  double v_eta = V * std::sin(beta) - wb * drift_m_s_;
+  // Commanded through the water so that the velocity over ground is V (cos beta, sin beta).
+  double v_xi = V * std::cos(beta) - wc * c_body.x;
+  double v_eta = V * std::sin(beta) - wc * c_body.y;
   const double v_big = std::max(std::abs(v_xi), std::abs(v_eta));
   if (v_big > p.v_max_m_s) {
     v_xi *= p.v_max_m_s / v_big;

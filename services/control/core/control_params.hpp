@@ -98,15 +98,24 @@ struct ControlParams {
   /// |OperatorInput.phi_y_rad| accepted. Default 1.5, range [phi_max, 3.2], rad.
   double phi_input_max_rad{1.5};
 
-  // --- issue 15: lateral drift (water current) compensation, README "Water current" ---
-  /// k_d of the drift estimate d' = -k_d e2, applied as v_eta -= d; 0 = off (the paper's
-  /// law). Default 0.3, range [0, 5], 1/s^2.
+  // --- issue 15: water current estimate and compensation, README "Water current" ---
+  /// k_d of the current estimate w' = (k_d / K2) R(theta) phi(e2, e3, rho) (world frame,
+  /// both components), commanded as v -= R(theta)^T w; 0 = off (the paper's law). On a
+  /// line it is the lateral d' = -k_d e2. Default 0.3, range [0, 5], 1/s^2.
   double drift_gain_1_s2{0.3};
-  /// |d| is clamped to this. Default 0.2, range [0, 1], m/s.
+  /// |w| is clamped to this. Default 0.2, range [0, 1], m/s.
   double drift_max_m_s{0.2};
-  /// d adapts only while |V| is at least this (it is not observable when hovering).
+  /// w adapts only while |V| is at least this (it is not observable when hovering).
   /// Default 0.05, range [0, 1], m/s.
   double drift_min_speed_m_s{0.05};
+  /// kappa: weight of the e3 rho term of the along-track regressor (1: the full gradient
+  /// of V1; smaller is less sensitive to the yaw lag at curve entries, which the
+  /// kinematics do not model). Default 0.25, range [0, 1], 1.
+  double drift_along_gain{0.25};
+  /// In CC, the compensation stays applied this long while the path is invalid or stale
+  /// (a gap: the water does not change with the tape), then fades out. Default 10,
+  /// range [0, 120], s.
+  double drift_hold_s{10.0};
 
   /// Mode after start. Default MC (the operator opts into the assistance).
   Mode initial_mode{Mode::kMc};

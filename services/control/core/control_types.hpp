@@ -53,6 +53,9 @@ struct PathSample {
 /// Vehicle state presence (from VehicleState); the law itself does not need it.
 struct VehicleSample {
   std::int64_t stamp_ns{0};
+  /// Heading theta (vehicle/state yaw_rad: CCW, any fixed frame), rad. The current
+  /// estimate (issue 15) is kept in that frame and turned into the body frame with it.
+  double yaw_rad{0.0};
 };
 
 /// The latest sample of each input; empty until the first one arrives. The core keeps

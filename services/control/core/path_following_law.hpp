@@ -11,6 +11,7 @@
 // valid on D = { |e3| < pi/2, 1 + rho e2 / cos e3 > 0 }.
 #pragma once
 
+#include "common/geometry/se2.hpp"
 #include "services/control/core/control_params.hpp"
 
 namespace cohelm::control {
@@ -69,11 +70,28 @@ struct LawOutput {
 /// finite outputs.
 LawOutput path_following_law(const LawInput& in, const ControlParams& p);
 
-/// issue 15: one step of the lateral drift estimate, d' = -k_d e2 over dt (clamped to
-/// +-drift_max; unchanged when |V| < drift_min_speed, |e2| > 0.15 m or k_d = 0). The command's lateral
-/// velocity is V sin beta - d, so that the velocity over ground is V (cos beta, sin beta)
-/// once d equals the current's lateral component (README "Water current").
-double drift_update(double d_m_s, double e2_m, double speed_m_s, double dt_s, const ControlParams& p);
+/// issue 15: how a current error enters V0'. With the ground velocity V (cos beta,
+/// sin beta) + w~ (w~ the part of the water current the command does not cancel, body
+/// frame), V0' = a + b u + w~ . phi with
+///   phi = ( K2 e2 tan e3 + kappa K3 e3 rho / cos e3 ,  -K2 e2 )   (xi, eta; 1/s per m/s)
+/// for kappa = 1 (drift_along_gain; the default 0.25 damps what the vehicle's yaw lag at
+/// curve entries puts into e3, README "Water current"). The xi part is the along-track
+/// current: it changes V_r and so e2 (through tan e3) and e3 (through rho), which is why
+/// it is observable on curves and at a heading error only.
+geometry::Vec2 current_regressor(double e2_m, double e3_rad, double rho_1_m, const ControlParams& p);
+
+/// issue 15: one step of the water current estimate w (world frame, m/s):
+///   w' = (k_d / K2) R(yaw) phi(e2, e3, rho)
+/// over dt, its norm clamped to drift_max (README "Water current": V1 = V0 + K2 |w~|^2 /
+/// (2 k_d) then obeys V1' = a + b u whatever w). Unchanged when k_d = 0, |V| <
+/// drift_min_speed, |e2| > 0.15 m, the errors are outside D (minus its margins) or dt <= 0.
+/// yaw_rad: the vehicle's heading in any fixed frame (vehicle/state); the command
+/// subtracts R(yaw)^T w (current_in_body).
+geometry::Vec2 current_update(geometry::Vec2 w_m_s, const LawInput& in, double yaw_rad, double dt_s,
+                              const ControlParams& p);
+
+/// R(yaw)^T w: the estimated current in the body frame (xi, eta), m/s.
+geometry::Vec2 current_in_body(geometry::Vec2 w_m_s, double yaw_rad);
 
 /// K2 e2^2/2 + K3 e3^2/2.
 double lyapunov_value(double e2_m, double e3_rad, const ControlParams& p);

@@ -165,7 +165,7 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
         out.control_log.push_back(
             {t, cin.path->stamp_ns, cin.path->valid, cin.path->e2_m, cin.path->e3_rad, cin.path->rho_1_m});
       }
-      cin.vehicle = control::VehicleSample{t_ns};
+      cin.vehicle = control::VehicleSample{t_ns, vehicle.pose().theta};  // as vehicle/state's yaw_rad
       cout = ctl.step(cin, t_ns);
       const vs::BodyVelocity cmd{cout.command.v_xi_m_s, cout.command.v_eta_m_s, cout.command.omega_rad_s};
       gate.submit(cmd, t);

@@ -293,43 +293,48 @@ namespace {
 
 struct DriftRun {
   double final_e2{0.0};
-  double rms_e2_late{0.0};  // RMS of e2 over the last half
-  double v1_rise_max{0.0};  // largest one-cycle rise of V1 = V0 + K2 (d - d_hat)^2 / (2 k_d), line only
-  double final_drift{0.0};
+  double rms_e2_late{0.0};   // RMS of e2 over the last half
+  double v1_rise_max{0.0};   // largest one-cycle rise of V1 = V0 + K2 |w - w_hat|^2 / (2 k_d), unsaturated
+  geometry::Vec2 final_w{};  // the estimate at the end, world frame
+  double final_s{0.0};
 };
 
 // The kinematics with a world-fixed current w added to the commanded body velocity
-// (v_xi, V sin beta - d_hat): what a vehicle without velocity sensor does.
+// V (cos beta, sin beta) - R^T w_hat: what a vehicle without velocity sensor does.
 DriftRun simulate_current(const geometry::Path& path, double s0, double V, geometry::Vec2 w,
                           double duration_s, const ControlParams& p) {
   DriftRun run;
   geometry::Pose2 q = test::pose_with_error(path, s0, 0.0, 0.0);
-  double s = s0, d_hat = 0.0, v1_prev = -1.0, sum = 0.0;
+  double s = s0, v1_prev = -1.0, sum = 0.0;
+  geometry::Vec2 w_hat{};
   int n = 0;
   for (double t = 0.0; t <= duration_s; t += kDt) {
     const test::LateralError m = test::lateral_axis_error(path, q, s);
     if (!m.ok) break;
     s = m.s_m;
-    const LawOutput law = path_following_law({m.e2_m, m.e3_rad, m.rho_1_m, V}, p);
+    const LawInput in{m.e2_m, m.e3_rad, m.rho_1_m, V};
+    const LawOutput law = path_following_law(in, p);
     const double omega = stick_to_yaw_rate(yaw_rate_to_stick(law.u_rad_s, p), p);
     const geometry::Vec2 wb = geometry::rotate(w, -q.theta);  // current in the body frame
     if (p.drift_gain_1_s2 > 0.0) {
-      const double dt = wb.y - d_hat;
-      const double v1 = law.v0 + p.k2_1_m2 * dt * dt / (2.0 * p.drift_gain_1_s2);
+      const geometry::Vec2 err = w - w_hat;
+      const double v1 = law.v0 + p.k2_1_m2 * geometry::dot(err, err) / (2.0 * p.drift_gain_1_s2);
       if (v1_prev >= 0.0 && !law.saturated) run.v1_rise_max = std::max(run.v1_rise_max, v1 - v1_prev);
       v1_prev = v1;
     }
-    d_hat = drift_update(d_hat, m.e2_m, V, kDt, p);
+    const geometry::Vec2 c = current_in_body(w_hat, q.theta);
+    w_hat = current_update(w_hat, in, q.theta, kDt, p);
     if (t > 0.5 * duration_s) {
       sum += m.e2_m * m.e2_m;
       ++n;
     }
     run.final_e2 = m.e2_m;
     q = test::integrate(
-        q, {V * std::cos(law.beta_rad) + wb.x, V * std::sin(law.beta_rad) - d_hat + wb.y, omega}, kDt);
+        q, {V * std::cos(law.beta_rad) - c.x + wb.x, V * std::sin(law.beta_rad) - c.y + wb.y, omega}, kDt);
   }
   run.rms_e2_late = n > 0 ? std::sqrt(sum / n) : 1e9;
-  run.final_drift = d_hat;
+  run.final_w = w_hat;
+  run.final_s = s;
   return run;
 }
 
@@ -346,16 +351,16 @@ TEST(ClosedLoop, DriftEstimateRemovesTheOffsetOfACrossCurrent) {
   const DriftRun a = simulate_current(l, 1.0, 0.2, w, 50.0, off);
   const DriftRun b = simulate_current(l, 1.0, 0.2, w, 50.0, on);
   std::printf(
-      "line, 0.1 m/s cross current: e2 %.4f m without, %.5f m with drift estimate (d %.4f m/s), V1 rise "
-      "%.2g\n",
-      a.final_e2, b.final_e2, b.final_drift, b.v1_rise_max);
+      "line, 0.1 m/s cross current: e2 %.4f m without, %.5f m with the current estimate (lateral %.4f m/s), "
+      "V1 rise %.2g\n",
+      a.final_e2, b.final_e2, current_in_body(b.final_w, 0.4).y, b.v1_rise_max);
   EXPECT_NEAR(std::abs(a.final_e2), std::tan(std::asin(0.5)) / off.alpha_1_m, 0.005);
   EXPECT_LT(std::abs(b.final_e2), 0.002);
-  EXPECT_NEAR(b.final_drift, 0.1, 0.005);
+  EXPECT_NEAR(current_in_body(b.final_w, 0.4).y, 0.1, 0.005);  // the line heads 0.4 rad
   // V1 = V0 + K2 d~^2 / (2 k_d) does not grow on unsaturated cycles (the adaptive law
   // cancels the cross term K2 e2 d~ of V0'), up to the discretisation of the 20 ms cycle.
   EXPECT_LT(b.v1_rise_max, 1e-5);  // measured 2e-6
-  // Reversing the same way: sgn(V) in beta, and d' = -k_d e2 does not depend on V's sign.
+  // Reversing the same way: sgn(V) in beta, and w' does not depend on V's sign.
   const DriftRun r = simulate_current(l, 11.0, -0.2, w, 50.0, on);
   EXPECT_LT(std::abs(r.final_e2), 0.002);
   // On an arc the body-frame current turns with the vehicle: the estimate tracks it.

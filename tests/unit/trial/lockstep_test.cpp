@@ -183,13 +183,15 @@ TEST(Lockstep, CooperativeControlFollowsThePathBetterThanManual) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " participant " + std::to_string(p));
       EXPECT_TRUE(mc.completed);
       EXPECT_TRUE(cc.completed);
-      // Measured over these 6 participant pairs (this commit): CC/MC ratio of RMSE e2
-      // 0.13-0.21, of RMSE e3 0.22-0.41; CC e2 0.0047-0.0082 m, CC e3 0.041-0.061 rad;
-      // MC e2 0.031-0.046 m. The stated margin: CC at most half of MC in e2 and at most
-      // 60 % of MC in e3, for every pair; CC within 1.5x of its measured worst.
+      // Measured over these 6 participant pairs (this commit, issue 15's world-frame
+      // current estimate): CC/MC ratio of RMSE e2 0.17-0.33, of RMSE e3 0.22-0.44; CC e2
+      // 0.0059-0.0127 m, CC e3 0.040-0.063 rad; MC e2 0.031-0.046 m (before it, with the
+      // lateral-only estimate: 0.13-0.21, 0.22-0.41, CC e2 0.0047-0.0082 m). The stated
+      // margin: CC at most half of MC in e2 and at most 60 % of MC in e3, for every pair;
+      // CC within 1.5x of its measured worst.
       EXPECT_LT(cc.rmse_e2_m, 0.5 * mc.rmse_e2_m);
       EXPECT_LT(cc.rmse_e3_rad, 0.6 * mc.rmse_e3_rad);
-      EXPECT_LT(cc.rmse_e2_m, 0.012);
+      EXPECT_LT(cc.rmse_e2_m, 0.019);
       EXPECT_LT(cc.rmse_e3_rad, 0.09);
       EXPECT_GT(cc.assist_active_fraction, 0.5);
       EXPECT_EQ(mc.assist_active_fraction, 0.0);
