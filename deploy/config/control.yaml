@@ -12,9 +12,10 @@ law:
   c0_1_s: 1  # (0, 100] 1/s; c0 of the Sontag-type gain p; heading gain near the path
   alpha_1_m: 6  # (0, 50] 1/m; alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path
   beta_max_rad: 0.8  # (0, 1.5] rad; limit of |beta|
-  drift_gain_1_s2: 0.3  # [0, 5] 1/s^2; k_d of the water current estimate w' = (k_d/K2) R(theta) phi(e2, e3, rho), both components, commanded as v -= R(theta)^T w (0: off, the paper's law)
-  drift_max_m_s: 0.2  # [0, 1] m/s; clamp of |w|
-  drift_min_speed_m_s: 0.05  # [0, 1] m/s; w adapts only while |V| is at least this (not observable when hovering)
+  drift_gain_1_s2: 0.3  # [0, 5] 1/s^2; k_d of the body-fixed lateral drift estimate d' = -k_d e2, commanded as v_eta -= d (0: off)
+  current_gain_1_s2: 0.3  # [0, 5] 1/s^2; k_w of the world-fixed water current estimate w' = (k_w/K2) R(theta) phi(e2, e3, rho), both components, commanded as v -= R(theta)^T w (0: off; both 0: the paper's law)
+  drift_max_m_s: 0.2  # [0, 1] m/s; clamp of |d| and of |w|
+  drift_min_speed_m_s: 0.05  # [0, 1] m/s; d and w adapt only while |V| is at least this (not observable when hovering)
   drift_along_gain: 0.25  # [0, 1] 1; kappa: weight of the e3 rho term in the along-track part of the current estimate (1: full gradient)
   drift_hold_s: 10  # [0, 120] s; CC: the current compensation stays applied this long while the path is invalid or stale (a gap), then fades out
   curvature_feedforward: true  # true or false; add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)

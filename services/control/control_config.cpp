@@ -34,11 +34,14 @@ void describe(config::Binder& b, Config& c) {
   b.positive("law.beta_max_rad", p.beta_max_rad, 1.5, "rad", "limit of |beta|");
   // issue 15: water current estimate and compensation
   b.num("law.drift_gain_1_s2", p.drift_gain_1_s2, 0.0, 5.0, "1/s^2",
-        "k_d of the water current estimate w' = (k_d/K2) R(theta) phi(e2, e3, rho), both components, "
-        "commanded as v -= R(theta)^T w (0: off, the paper's law)");
-  b.num("law.drift_max_m_s", p.drift_max_m_s, 0.0, 1.0, "m/s", "clamp of |w|");
+        "k_d of the body-fixed lateral drift estimate d' = -k_d e2, commanded as v_eta -= d (0: off)");
+  b.num("law.current_gain_1_s2", p.current_gain_1_s2, 0.0, 5.0, "1/s^2",
+        "k_w of the world-fixed water current estimate w' = (k_w/K2) R(theta) phi(e2, e3, rho), both "
+        "components, "
+        "commanded as v -= R(theta)^T w (0: off; both 0: the paper's law)");
+  b.num("law.drift_max_m_s", p.drift_max_m_s, 0.0, 1.0, "m/s", "clamp of |d| and of |w|");
   b.num("law.drift_min_speed_m_s", p.drift_min_speed_m_s, 0.0, 1.0, "m/s",
-        "w adapts only while |V| is at least this (not observable when hovering)");
+        "d and w adapt only while |V| is at least this (not observable when hovering)");
   b.num(
       "law.drift_along_gain", p.drift_along_gain, 0.0, 1.0, "1",
       "kappa: weight of the e3 rho term in the along-track part of the current estimate (1: full gradient)");

@@ -90,6 +90,7 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
     // Dead man: everything zero at once, and any later re-engagement starts from w_b = 0.
     sigma_ = 0.0;
     source_ = LawSource::kNone;
+    drift_m_s_ = 0.0;
     current_m_s_ = {};
     sigma_current_ = 0.0;
     current_hold_s_ = 0.0;
@@ -103,6 +104,7 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
   if (op.mode_request == ModeRequest::kMc) mode_ = Mode::kMc;
   if (op.mode_request == ModeRequest::kCc) mode_ = Mode::kCc;
   if (mode_ != mode_before) {  // issue 15: a new trial, a new estimate
+    drift_m_s_ = 0.0;
     current_m_s_ = {};
     sigma_current_ = 0.0;
     current_hold_s_ = 0.0;
@@ -171,10 +173,12 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
   } else {
     sigma_current_ = sigma_current_ - down < kSigmaSnap ? 0.0 : sigma_current_ - down;
   }
-  if (source_ == LawSource::kLive && wanted)
+  if (source_ == LawSource::kLive && wanted) {
+    drift_m_s_ = drift_update(drift_m_s_, law_in.e2_m, V, dt_s, p);
     current_m_s_ = current_update(current_m_s_, law_in, yaw_rad_, dt_s, p);
+  }
   const double wc = quintic_step(sigma_current_);
-  const geometry::Vec2 c_body = current_in_body(current_m_s_, yaw_rad_);
+  const geometry::Vec2 c_body = current_in_body(current_m_s_, yaw_rad_) + geometry::Vec2{0.0, drift_m_s_};
 
   const double beta = wb * law.beta_rad;
   // Commanded through the water so that the velocity over ground is V (cos beta, sin beta).

@@ -51,12 +51,15 @@ class ControlCore {
   LawSource source_{LawSource::kNone};  // where beta and u come from while sigma > 0
   LawOutput held_;                      // last live law output, used while kHeld
   LawInput held_in_;                    // the errors it was evaluated on
+  double drift_m_s_{0.0};               // issue 15: body-fixed lateral drift estimate d, m/s
   geometry::Vec2 current_m_s_{};        // issue 15: water current estimate w, vehicle/state's frame, m/s
   double sigma_current_{0.0};           // linear phase of the compensation's weight, 0..1
   double current_hold_s_{0.0};          // time the compensation has been held without a live path, s
   double yaw_rad_{0.0};                 // latest heading from vehicle/state, rad
 
  public:
+  /// The body-fixed lateral drift estimate d (issue 15), m/s.
+  double drift_m_s() const { return drift_m_s_; }
   /// The water current estimate w (issue 15), in the frame of vehicle/state's yaw, m/s.
   geometry::Vec2 current_m_s() const { return current_m_s_; }
   /// The weight the compensation R(theta)^T w was applied with in the last step, 0..1.

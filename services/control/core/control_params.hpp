@@ -99,13 +99,17 @@ struct ControlParams {
   double phi_input_max_rad{1.5};
 
   // --- issue 15: water current estimate and compensation, README "Water current" ---
-  /// k_d of the current estimate w' = (k_d / K2) R(theta) phi(e2, e3, rho) (world frame,
-  /// both components), commanded as v -= R(theta)^T w; 0 = off (the paper's law). On a
-  /// line it is the lateral d' = -k_d e2. Default 0.3, range [0, 5], 1/s^2.
+  /// k_d of the body-fixed lateral drift estimate d' = -k_d e2 (what the vehicle's own
+  /// sway tracking leaves), commanded as v_eta -= d; 0 = off. Default 0.3, range [0, 5],
+  /// 1/s^2.
   double drift_gain_1_s2{0.3};
-  /// |w| is clamped to this. Default 0.2, range [0, 1], m/s.
+  /// k_w of the world-fixed water current estimate w' = (k_w / K2) R(theta) phi(e2, e3,
+  /// rho) (both components), commanded as v -= R(theta)^T w; 0 = off. On a line d and w
+  /// add up: e2 sees k_d + k_w. Both 0: the paper's law. Default 0.3, range [0, 5], 1/s^2.
+  double current_gain_1_s2{0.3};
+  /// |d| and |w| are clamped to this. Default 0.2, range [0, 1], m/s.
   double drift_max_m_s{0.2};
-  /// w adapts only while |V| is at least this (it is not observable when hovering).
+  /// d and w adapt only while |V| is at least this (it is not observable when hovering).
   /// Default 0.05, range [0, 1], m/s.
   double drift_min_speed_m_s{0.05};
   /// kappa: weight of the e3 rho term of the along-track regressor (1: the full gradient

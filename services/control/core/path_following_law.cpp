@@ -117,6 +117,14 @@ geometry::Vec2 current_in_body(geometry::Vec2 w_m_s, double yaw_rad) {
   return geometry::rotate(w_m_s, -yaw_rad);
 }
 
+double drift_update(double d_m_s, double e2_m, double speed_m_s, double dt_s, const ControlParams& p) {
+  if (p.drift_gain_1_s2 <= 0.0 || std::abs(speed_m_s) < p.drift_min_speed_m_s || !(dt_s > 0.0)) return d_m_s;
+  // Only near the path, where the linear analysis holds: a transient (a reset vehicle, a
+  // path found again far off) must not wind the estimate up.
+  if (std::abs(e2_m) > kDriftAdaptMaxE2M) return d_m_s;
+  return std::clamp(d_m_s - dt_s * p.drift_gain_1_s2 * e2_m, -p.drift_max_m_s, p.drift_max_m_s);
+}
+
 geometry::Vec2 current_update(geometry::Vec2 w_m_s, const LawInput& in, double yaw_rad, double dt_s,
                               const ControlParams& p) {
   if (p.drift_gain_1_s2 <= 0.0 || std::abs(in.speed_m_s) < p.drift_min_speed_m_s || !(dt_s > 0.0))
@@ -128,7 +136,7 @@ geometry::Vec2 current_update(geometry::Vec2 w_m_s, const LawInput& in, double y
   if (std::abs(in.e3_rad) > 0.5 * geometry::kPi - p.e3_margin_rad) return w_m_s;
   if (1.0 + in.rho_1_m * in.e2_m / std::cos(in.e3_rad) < p.curvature_margin) return w_m_s;
   const geometry::Vec2 phi = current_regressor(in.e2_m, in.e3_rad, in.rho_1_m, p);
-  const geometry::Vec2 w = w_m_s + (dt_s * p.drift_gain_1_s2 / p.k2_1_m2) * geometry::rotate(phi, yaw_rad);
+  const geometry::Vec2 w = w_m_s + (dt_s * p.current_gain_1_s2 / p.k2_1_m2) * geometry::rotate(phi, yaw_rad);
   const double n = geometry::norm(w);
   return n > p.drift_max_m_s ? (p.drift_max_m_s / n) * w : w;
 }

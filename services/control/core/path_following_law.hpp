@@ -70,6 +70,12 @@ struct LawOutput {
 /// finite outputs.
 LawOutput path_following_law(const LawInput& in, const ControlParams& p);
 
+/// issue 15: one step of the body-fixed lateral drift estimate, d' = -k_d e2 over dt
+/// (clamped to +-drift_max; unchanged when |V| < drift_min_speed, |e2| > 0.15 m or k_d =
+/// 0): what the vehicle's own sway tracking leaves (its hull model is not the water's).
+/// The command's lateral velocity is V sin beta - d (README "Water current").
+double drift_update(double d_m_s, double e2_m, double speed_m_s, double dt_s, const ControlParams& p);
+
 /// issue 15: how a current error enters V0'. With the ground velocity V (cos beta,
 /// sin beta) + w~ (w~ the part of the water current the command does not cancel, body
 /// frame), V0' = a + b u + w~ . phi with
@@ -81,12 +87,12 @@ LawOutput path_following_law(const LawInput& in, const ControlParams& p);
 geometry::Vec2 current_regressor(double e2_m, double e3_rad, double rho_1_m, const ControlParams& p);
 
 /// issue 15: one step of the water current estimate w (world frame, m/s):
-///   w' = (k_d / K2) R(yaw) phi(e2, e3, rho)
-/// over dt, its norm clamped to drift_max (README "Water current": V1 = V0 + K2 |w~|^2 /
-/// (2 k_d) then obeys V1' = a + b u whatever w). Unchanged when k_d = 0, |V| <
-/// drift_min_speed, |e2| > 0.15 m, the errors are outside D (minus its margins) or dt <= 0.
-/// yaw_rad: the vehicle's heading in any fixed frame (vehicle/state); the command
-/// subtracts R(yaw)^T w (current_in_body).
+///   w' = (k_w / K2) R(yaw) phi(e2, e3, rho)
+/// over dt (k_w = current_gain), its norm clamped to drift_max (README "Water current": V1 =
+/// V0 + K2 |w~|^2 / (2 k_w) + K2 d~^2 / (2 k_d) then obeys V1' = a + b u whatever w). Unchanged when k_w = 0,
+/// |V| < drift_min_speed, |e2| > 0.15 m, the errors are outside D (minus its margins) or dt <= 0. yaw_rad:
+/// the vehicle's heading in any fixed frame (vehicle/state); the command subtracts R(yaw)^T w
+/// (current_in_body).
 geometry::Vec2 current_update(geometry::Vec2 w_m_s, const LawInput& in, double yaw_rad, double dt_s,
                               const ControlParams& p);
 

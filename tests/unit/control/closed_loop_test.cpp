@@ -296,6 +296,7 @@ struct DriftRun {
   double rms_e2_late{0.0};   // RMS of e2 over the last half
   double v1_rise_max{0.0};   // largest one-cycle rise of V1 = V0 + K2 |w - w_hat|^2 / (2 k_d), unsaturated
   geometry::Vec2 final_w{};  // the estimate at the end, world frame
+  double final_d{0.0};       // the body-fixed lateral estimate at the end
   double final_s{0.0};
 };
 
@@ -307,6 +308,7 @@ DriftRun simulate_current(const geometry::Path& path, double s0, double V, geome
   geometry::Pose2 q = test::pose_with_error(path, s0, 0.0, 0.0);
   double s = s0, v1_prev = -1.0, sum = 0.0;
   geometry::Vec2 w_hat{};
+  double d_hat = 0.0;  // the body-fixed lateral part (no such bias here: its truth is 0)
   int n = 0;
   for (double t = 0.0; t <= duration_s; t += kDt) {
     const test::LateralError m = test::lateral_axis_error(path, q, s);
@@ -318,12 +320,14 @@ DriftRun simulate_current(const geometry::Path& path, double s0, double V, geome
     const geometry::Vec2 wb = geometry::rotate(w, -q.theta);  // current in the body frame
     if (p.drift_gain_1_s2 > 0.0) {
       const geometry::Vec2 err = w - w_hat;
-      const double v1 = law.v0 + p.k2_1_m2 * geometry::dot(err, err) / (2.0 * p.drift_gain_1_s2);
+      double v1 = law.v0 + p.k2_1_m2 * d_hat * d_hat / (2.0 * p.drift_gain_1_s2);
+      if (p.current_gain_1_s2 > 0.0) v1 += p.k2_1_m2 * geometry::dot(err, err) / (2.0 * p.current_gain_1_s2);
       if (v1_prev >= 0.0 && !law.saturated) run.v1_rise_max = std::max(run.v1_rise_max, v1 - v1_prev);
       v1_prev = v1;
     }
-    const geometry::Vec2 c = current_in_body(w_hat, q.theta);
+    const geometry::Vec2 c = current_in_body(w_hat, q.theta) + geometry::Vec2{0.0, d_hat};
     w_hat = current_update(w_hat, in, q.theta, kDt, p);
+    d_hat = drift_update(d_hat, m.e2_m, V, kDt, p);
     if (t > 0.5 * duration_s) {
       sum += m.e2_m * m.e2_m;
       ++n;
@@ -334,6 +338,7 @@ DriftRun simulate_current(const geometry::Path& path, double s0, double V, geome
   }
   run.rms_e2_late = n > 0 ? std::sqrt(sum / n) : 1e9;
   run.final_w = w_hat;
+  run.final_d = d_hat;
   run.final_s = s;
   return run;
 }
@@ -345,6 +350,7 @@ TEST(ClosedLoop, DriftEstimateRemovesTheOffsetOfACrossCurrent) {
   // where V sin(atan(alpha e2)) cancels the current, e2 = tan(asin(0.5)) / alpha = 9.6 cm.
   ControlParams off;
   off.drift_gain_1_s2 = 0.0;
+  off.current_gain_1_s2 = 0.0;
   const ControlParams on;
   const geometry::Path l = line();
   const geometry::Vec2 w{-0.1 * std::sin(0.4), 0.1 * std::cos(0.4)};  // to the path's left
@@ -353,10 +359,12 @@ TEST(ClosedLoop, DriftEstimateRemovesTheOffsetOfACrossCurrent) {
   std::printf(
       "line, 0.1 m/s cross current: e2 %.4f m without, %.5f m with the current estimate (lateral %.4f m/s), "
       "V1 rise %.2g\n",
-      a.final_e2, b.final_e2, current_in_body(b.final_w, 0.4).y, b.v1_rise_max);
+      a.final_e2, b.final_e2, current_in_body(b.final_w, 0.4).y + b.final_d, b.v1_rise_max);
   EXPECT_NEAR(std::abs(a.final_e2), std::tan(std::asin(0.5)) / off.alpha_1_m, 0.005);
   EXPECT_LT(std::abs(b.final_e2), 0.002);
-  EXPECT_NEAR(current_in_body(b.final_w, 0.4).y, 0.1, 0.005);  // the line heads 0.4 rad
+  // Together d and w cancel the lateral current (the line heads 0.4 rad); on a line the two
+  // cannot be told apart (the same e2 drives both).
+  EXPECT_NEAR(current_in_body(b.final_w, 0.4).y + b.final_d, 0.1, 0.005);
   // V1 = V0 + K2 d~^2 / (2 k_d) does not grow on unsaturated cycles (the adaptive law
   // cancels the cross term K2 e2 d~ of V0'), up to the discretisation of the 20 ms cycle.
   EXPECT_LT(b.v1_rise_max, 1e-5);  // measured 2e-6
@@ -372,6 +380,37 @@ TEST(ClosedLoop, DriftEstimateRemovesTheOffsetOfACrossCurrent) {
                 c.rms_e2_late, d.rms_e2_late);
     EXPECT_LT(d.rms_e2_late, 0.5 * c.rms_e2_late);
   }
+}
+
+}  // namespace cohelm::control
+
+namespace cohelm::control {
+
+TEST(ClosedLoop, CurrentEstimateLearnedAcrossKeepsTheSpeedOverGroundHeadOn) {
+  // issue 15: a 0.1 m/s current across the first leg is head-on on the second, after a
+  // 90 deg turn. The lateral-only estimate (current_gain 0) cannot see it there, and the
+  // vehicle makes V - 0.1 over ground; the world-frame estimate learned it across the
+  // first leg (and in the turn) and keeps V (0.15 m/s) over ground.
+  const geometry::Path l({0, 0, 0.0}, {{4.0, 0.0}, {0.5 * geometry::kPi * 0.7, 1.0 / 0.7}, {3.0, 0.0}});
+  const geometry::Vec2 w{0.0, -0.1};  // to the right of the first leg = against the last
+  ControlParams lateral_only;
+  lateral_only.current_gain_1_s2 = 0.0;
+  const ControlParams on;
+  const double V = 0.15;
+  const double s_leg2 = 4.0 + 0.5 * geometry::kPi * 0.7;
+  const DriftRun a = simulate_current(l, 0.2, V, w, 60.0, lateral_only);
+  const DriftRun b = simulate_current(l, 0.2, V, w, 60.0, on);
+  std::printf(
+      "head-on after a turn, 60 s at V = %.2f: s %.2f m lateral-only, %.2f m with w (w_hat %.3f, %.3f)\n", V,
+      a.final_s, b.final_s, b.final_w.x, b.final_w.y);
+  // Over ground on the last leg: lateral-only about V - 0.1, with w close to V.
+  EXPECT_GT(b.final_s, s_leg2 + 1.5);
+  EXPECT_LT(a.final_s, s_leg2 + 1.0);
+  // Measured: s 6.08 m lateral-only, 7.84 m with w; w_hat (-0.028, -0.058): d took part
+  // of the lateral current on the first leg (the two share e2 there), w the rest, and
+  // the head-on leg keeps adapting it.
+  EXPECT_LT(b.final_w.y, -0.04);
+  EXPECT_LT(std::abs(b.final_e2), 0.01);
 }
 
 }  // namespace cohelm::control

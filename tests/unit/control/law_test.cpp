@@ -60,6 +60,73 @@ TEST(ErrorDynamics, MatchesFiniteDifferencesOfTheTrueGeometry) {
   EXPECT_GT(checked, 400);
 }
 
+TEST(Clf, CurrentEstimateCancelsTheCrossTermOfV1) {
+  // issue 15: the vehicle moves over ground with V (cos beta, sin beta) + R^T (w - w_hat)
+  // (a current w, compensated by the estimate w_hat) and any omega. Measured on a real
+  // path by finite differences: V0' = a0 + b omega + (R^T w~) . phi, and with the full
+  // gradient (kappa = 1) the adaptation w_hat' = (k_w / K2) R phi makes
+  // V1' = V0' - (K2 / k_w) w~ . w_hat' = a0 + b omega exactly, whatever w, w_hat, heading.
+  ControlParams p;
+  p.drift_along_gain = 1.0;
+  p.k2_1_m2 = 1.5;  // K2 != K3, so that a swapped weight shows
+  p.k3_1_rad2 = 0.7;
+  const double h = 1e-6;
+  const double dt = 1e-3;  // for the adaptation step; w_hat' is linear in dt
+  int checked = 0;
+  for (double rho : {0.0, 0.8, -0.8}) {
+    for (double theta0 : {0.3, 2.0}) {
+      geometry::Path path({0, 0, theta0}, {{3.0, rho}});
+      for (double e2 : {-0.12, 0.05, 0.14}) {
+        for (double e3 : {-40 * kDeg, 0.0, 25 * kDeg}) {
+          for (double V : {-0.2, 0.2}) {
+            for (geometry::Vec2 w_err : {geometry::Vec2{0.1, 0.0}, geometry::Vec2{-0.03, 0.08}}) {
+              const double omega = 0.15;
+              const geometry::Pose2 q = test::pose_with_error(path, 1.5, e2, e3);
+              const double beta = translation_direction(e2, V, p);
+              const geometry::Vec2 wb = current_in_body(w_err, q.theta);
+              const geometry::Pose2 q1 =
+                  test::integrate(q, {V * std::cos(beta) + wb.x, V * std::sin(beta) + wb.y, omega}, h, 1);
+              const test::LateralError m1 = test::lateral_axis_error(path, q1, 1.5);
+              ASSERT_TRUE(m1.ok);
+              const double v0_dot =
+                  p.k2_1_m2 * e2 * (m1.e2_m - e2) / h + p.k3_1_rad2 * e3 * (m1.e3_rad - e3) / h;
+              const ErrorDynamics d = error_dynamics(e2, e3, rho, V, beta);
+              const double a0 = p.k2_1_m2 * e2 * d.f1_m_s + p.k3_1_rad2 * e3 * d.f2_rad_s;
+              const double b = p.k2_1_m2 * e2 * d.g1_m_rad + p.k3_1_rad2 * e3 * d.g2;
+              const geometry::Vec2 phi = current_regressor(e2, e3, rho, p);
+              EXPECT_NEAR(v0_dot, a0 + b * omega + geometry::dot(wb, phi), 2e-5)
+                  << "rho " << rho << " e2 " << e2 << " e3 " << e3 << " V " << V;
+              const geometry::Vec2 w_hat0{0.02, -0.01};
+              const geometry::Vec2 w_hat1 = current_update(w_hat0, {e2, e3, rho, V}, q.theta, dt, p);
+              const geometry::Vec2 w_hat_dot = (1.0 / dt) * (w_hat1 - w_hat0);
+              const double v1_dot =
+                  v0_dot - p.k2_1_m2 / p.current_gain_1_s2 * geometry::dot(w_err, w_hat_dot);
+              EXPECT_NEAR(v1_dot, a0 + b * omega, 2e-5) << "rho " << rho << " e2 " << e2 << " e3 " << e3;
+              ++checked;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 200);
+  // On a line with e3 = 0 the along-track current is not observable: w_hat moves only
+  // across the vehicle, by -k_w e2 dt (the lateral law d' = -k_d e2).
+  const geometry::Vec2 w1 = current_update({}, {0.1, 0.0, 0.0, 0.2}, 0.0, 0.01, p);
+  EXPECT_EQ(w1.x, 0.0);
+  EXPECT_NEAR(w1.y, -p.current_gain_1_s2 * 0.1 * 0.01, 1e-15);
+  // Gated: hovering, far from the path, outside D, gain 0.
+  EXPECT_EQ(current_update({0.05, 0.0}, {0.1, 0.2, 0.5, 0.01}, 0.0, 0.01, p).y, 0.0);
+  EXPECT_EQ(current_update({0.05, 0.0}, {0.2, 0.2, 0.5, 0.2}, 0.0, 0.01, p).y, 0.0);
+  EXPECT_EQ(current_update({0.05, 0.0}, {0.1, 1.5, 0.5, 0.2}, 0.0, 0.01, p).y, 0.0);
+  ControlParams off = p;
+  off.current_gain_1_s2 = 0.0;
+  EXPECT_EQ(current_update({0.05, 0.0}, {0.1, 0.2, 0.5, 0.2}, 0.0, 0.01, off).y, 0.0);
+  // The norm is clamped to drift_max.
+  const geometry::Vec2 big = current_update({0.3, 0.3}, {0.1, 0.2, 0.5, 0.2}, 0.0, 0.01, p);
+  EXPECT_NEAR(geometry::norm(big), p.drift_max_m_s, 1e-12);
+}
+
 TEST(TranslationDirection, PointsAtThePathForwardAndReversing) {
   ControlParams p;
   for (double V : {0.2, -0.2, 0.0}) {

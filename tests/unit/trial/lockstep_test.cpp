@@ -184,17 +184,69 @@ TEST(Lockstep, CooperativeControlFollowsThePathBetterThanManual) {
       EXPECT_TRUE(mc.completed);
       EXPECT_TRUE(cc.completed);
       // Measured over these 6 participant pairs (this commit, issue 15's world-frame
-      // current estimate): CC/MC ratio of RMSE e2 0.17-0.33, of RMSE e3 0.22-0.44; CC e2
-      // 0.0059-0.0127 m, CC e3 0.040-0.063 rad; MC e2 0.031-0.046 m (before it, with the
-      // lateral-only estimate: 0.13-0.21, 0.22-0.41, CC e2 0.0047-0.0082 m). The stated
-      // margin: CC at most half of MC in e2 and at most 60 % of MC in e3, for every pair;
-      // CC within 1.5x of its measured worst.
+      // current estimate): CC/MC ratio of RMSE e2 0.19-0.34, of RMSE e3 0.24-0.44; CC e2
+      // 0.0068-0.0133 m, CC e3 0.043-0.063 rad; MC e2 0.031-0.046 m (before it, with the
+      // lateral-only estimate: 0.13-0.21, 0.22-0.41, CC e2 0.0047-0.0082 m, e3 0.041-0.061
+      // rad). The stated margin: CC at most half of MC in e2 and at most 60 % of MC in e3,
+      // for every pair; CC within 1.5x of its measured worst.
       EXPECT_LT(cc.rmse_e2_m, 0.5 * mc.rmse_e2_m);
       EXPECT_LT(cc.rmse_e3_rad, 0.6 * mc.rmse_e3_rad);
-      EXPECT_LT(cc.rmse_e2_m, 0.019);
-      EXPECT_LT(cc.rmse_e3_rad, 0.09);
+      EXPECT_LT(cc.rmse_e2_m, 0.020);
+      EXPECT_LT(cc.rmse_e3_rad, 0.095);
       EXPECT_GT(cc.assist_active_fraction, 0.5);
       EXPECT_EQ(mc.assist_active_fraction, 0.0);
     }
   }
+}
+
+// issue 15: a stock BlueROV2 (no velocity sensor) in 0.1 m/s of current across u_path's
+// start, which is head-on on the leg between the curves and through gap B. The study's
+// 16 participants, seed 1, vision off (control sees the true errors). With the law before
+// the world-frame estimate (lateral-only, its compensation fading in gaps) 5 of 16 CC
+// trials stalled in gap B; now every CC trial completes and beats MC on both RMSEs.
+TEST(Lockstep, HeadOnCurrentWithoutVelocitySensorCcCompletesAndBeatsManual) {
+  const auto sc = load("u_path");
+  LockstepConfig cfg;
+  cfg.vision_in_loop = false;
+  cfg.time_limit_s = 120.0;
+  cfg.vehicle.velocity_sensor.kind = vehicle_io::sim::VelocitySensorKind::kNone;
+  const double h0 = sc.path.pose_at(0.0).theta;
+  cfg.vehicle.current.mean_x_m_s = -0.1 * std::sin(h0);  // 0.1 m/s to the left of the start
+  cfg.vehicle.current.mean_y_m_s = 0.1 * std::cos(h0);
+  const int n = 16;
+  const auto schedule = crossover_schedule(n, 1);
+  const auto population = haptic_console::draw_population({}, 1, n, cfg.operator_base);
+  auto run = [&](const LockstepConfig& c) {
+    std::map<int, std::map<TrialMode, TrialMetrics>> m;
+    for (const ScheduledTrial& t : schedule)
+      m[t.participant][t.mode] =
+          run_lockstep_trial(c, sc, t, population[static_cast<std::size_t>(t.participant - 1)]).metrics;
+    return m;
+  };
+  LockstepConfig before = cfg;
+  before.control.current_gain_1_s2 = 0.0;
+  before.control.drift_hold_s = 0.0;
+  int cc_done = 0, cc_done_before = 0, e2_better = 0, e3_better = 0;
+  double cc_e2 = 0.0, mc_e2 = 0.0;
+  const auto now = run(cfg);
+  const auto old = run(before);
+  for (const auto& [p, mm] : now) {
+    const TrialMetrics& mc = mm.at(TrialMode::kMc);
+    const TrialMetrics& cc = mm.at(TrialMode::kCc);
+    cc_done += cc.completed ? 1 : 0;
+    cc_done_before += old.at(p).at(TrialMode::kCc).completed ? 1 : 0;
+    e2_better += cc.rmse_e2_m < mc.rmse_e2_m ? 1 : 0;
+    e3_better += cc.rmse_e3_rad < mc.rmse_e3_rad ? 1 : 0;
+    cc_e2 += cc.rmse_e2_m / n;
+    mc_e2 += mc.rmse_e2_m / n;
+  }
+  std::printf(
+      "head-on current u_path, sensor none: CC completed %d/16 (lateral-only law %d/16), CC better e2 %d/16, "
+      "e3 "
+      "%d/16, mean RMSE e2 MC %.4f CC %.4f m\n",
+      cc_done, cc_done_before, e2_better, e3_better, mc_e2, cc_e2);
+  EXPECT_EQ(cc_done, n);
+  EXPECT_EQ(e2_better, n);
+  EXPECT_EQ(e3_better, n);
+  EXPECT_LT(cc_done_before, n);  // the case the change is for: it failed before
 }
