@@ -15,5 +15,5 @@ factors:
 fixed:
   # Control sees the true errors (the ideal sensor): with vision in the loop each trial
   # renders and processes ~1500 frames (about 15 s of a loaded 2-core machine per trial,
-  # some 90 minutes for the grid). Set true to study vision too (vision_noise_sigma).
+  # some 3 hours for this grid). Set true to study vision too (vision_noise_sigma).
   vision_in_loop: false
