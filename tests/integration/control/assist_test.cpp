@@ -44,7 +44,9 @@ void engage(ControlBus& bus, const PathMsg& path, double speed_m_s) {
 }  // namespace
 
 TEST(ControlAssist, InvalidThenStalePathTurnsTheAssistanceOffWithItsReason) {
-  auto control = start_control({"control.default_mode=cc"});
+  // issue 15: the water current compensation is held through a stale path for
+  // law.drift_hold_s (10 s by default); 1 s here, so that its end is seen too.
+  auto control = start_control({"control.default_mode=cc", "law.drift_hold_s=1"});
   ControlBus bus;
   bus.feed_vehicle(true);
   bus.feed_operator(operator_input(0.2, 0.0));
@@ -97,11 +99,17 @@ TEST(ControlAssist, InvalidThenStalePathTurnsTheAssistanceOffWithItsReason) {
   const auto s = bus.last_status();
   ASSERT_TRUE(s);
   EXPECT_FALSE(s->msg.assist_active);
-  // The guidance fades out over fade_out_s (0.3 s) and is then inactive.
+  // The guidance fades out over fade_out_s (0.3 s) and is then inactive. The current
+  // estimate (adapted on e2 = 0.1 m: d' = -k_d e2 < 0, commanded as v_eta -= d > 0) stays
+  // applied through the stale path for drift_hold_s, then fades out too.
+  EXPECT_TRUE(
+      bus.wait_until([](const CommandMsg& c, const StatusMsg&,
+                        const GuidanceMsg& g) { return !g.active && g.blend == 0.0 && c.v_eta_m_s > 0.0; },
+                     1.0));
   EXPECT_TRUE(
       bus.wait_until([](const CommandMsg& c, const StatusMsg&,
                         const GuidanceMsg& g) { return !g.active && g.blend == 0.0 && c.v_eta_m_s == 0.0; },
-                     1.0));
+                     3.0));
   EXPECT_EQ(control->stop(), 0);
 }
 
