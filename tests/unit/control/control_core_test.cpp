@@ -540,3 +540,60 @@ TEST(InputChecks, StepIgnoresBadSamplesAndStaysFinite) {
 
 }  // namespace
 }  // namespace cohelm::control
+
+namespace cohelm::control {
+namespace {
+
+// issue 15: the current compensation is held through a gap for drift_hold_s (the water
+// does not change with the tape), then fades; it is never applied in MC, and the
+// assistance-off button fades it like the assistance.
+TEST(ControlCore, CurrentCompensationIsHeldThroughAGapThenFades) {
+  ControlParams p;
+  p.initial_mode = Mode::kCc;
+  p.drift_hold_s = 2.0;
+  ControlCore core(p);
+  std::int64_t t = 0;
+  // 2 s with the path 0.1 m to the left: d and w adapt (both toward v_eta > 0).
+  engage(core, t, 0.2, 0.0, path_at(0, 0.1, 0.0, 0.0));
+  const double d = core.drift_m_s();
+  const geometry::Vec2 w = core.current_m_s();
+  EXPECT_LT(d, -0.01);
+  EXPECT_LT(w.y, -0.01);  // heading 0: body eta = world y
+  // A gap: path invalid. The assistance fades (beta -> 0), the compensation stays.
+  auto gap_step = [&](ModeRequest req = ModeRequest::kCc, bool assist_off = false) {
+    t += kCycleNs;
+    OperatorSample op = op_at(t, 0.2, 0.0, req);
+    op.assist_off = assist_off;
+    return core.step(inputs(op, path_at(t, 0.0, 0.0, 0.0, false), t), t);
+  };
+  ControlOutputs o;
+  for (int i = 0; i < 50; ++i) o = gap_step();  // 1 s
+  EXPECT_EQ(o.status.reason, AssistReason::kPathInvalid);
+  EXPECT_EQ(o.guidance.blend, 0.0);
+  EXPECT_EQ(o.status.beta_rad, 0.0);
+  EXPECT_DOUBLE_EQ(o.command.v_eta_m_s, -(d + w.y));  // the estimate is frozen in the gap
+  EXPECT_DOUBLE_EQ(o.command.v_xi_m_s, 0.2 - w.x);
+  EXPECT_EQ(core.current_weight(), 1.0);
+  // After drift_hold_s it fades over fade_out_s (0.3 s) and is gone.
+  for (int i = 0; i < 50; ++i) o = gap_step();  // 2 s in the gap
+  EXPECT_GT(o.command.v_eta_m_s, 0.0);
+  for (int i = 0; i < 20; ++i) o = gap_step();  // 0.4 s more
+  EXPECT_EQ(o.command.v_eta_m_s, 0.0);
+  EXPECT_EQ(o.command.v_xi_m_s, 0.2);
+
+  // The assistance-off button: the compensation fades with the assistance, no hold.
+  core = ControlCore(p);
+  t = 0;
+  engage(core, t, 0.2, 0.0, path_at(0, 0.1, 0.0, 0.0));
+  for (int i = 0; i < 20; ++i) o = gap_step(ModeRequest::kNone, true);  // 0.4 s > fade_out_s
+  EXPECT_EQ(o.status.reason, AssistReason::kOperatorOff);
+  EXPECT_EQ(o.command.v_eta_m_s, 0.0);
+  // MC: a mode change resets the estimates; nothing lateral is commanded.
+  for (int i = 0; i < 5; ++i) o = gap_step(ModeRequest::kMc);
+  EXPECT_EQ(core.drift_m_s(), 0.0);
+  EXPECT_EQ(o.command.v_eta_m_s, 0.0);
+  EXPECT_EQ(o.command.v_xi_m_s, 0.2);
+}
+
+}  // namespace
+}  // namespace cohelm::control
