@@ -86,8 +86,22 @@
 - id: control-lateral-axis
   what: v_eta from cos(beta) and v_xi from sin(beta) (axes swapped)
   file: services/control/core/control_core.cpp
-  original: "double v_xi = V * std::cos(beta);\n  double v_eta = V * std::sin(beta);"
-  replacement: "double v_xi = V * std::sin(beta);\n  double v_eta = V * std::cos(beta);"
+  original: "double v_xi = V * std::cos(beta) - wc * c_body.x;\n  double v_eta = V * std::sin(beta) - wc * c_body.y;"
+  replacement: "double v_xi = V * std::sin(beta) - wc * c_body.x;\n  double v_eta = V * std::cos(beta) - wc * c_body.y;"
+  targets: unit_control
+  tests: "^unit_control$"
+- id: control-current-regressor-sign
+  what: issue 15, the lateral part of the current estimate's regressor with the wrong sign
+  file: services/control/core/path_following_law.cpp
+  original: "-p.k2_1_m2 * e2_m};"
+  replacement: "p.k2_1_m2 * e2_m};"
+  targets: unit_control
+  tests: "^unit_control$"
+- id: control-current-not-held-in-gaps
+  what: issue 15, the current compensation fades in a gap instead of being held
+  file: services/control/core/control_core.cpp
+  original: "current_hold_s_ + dt_s <= p.drift_hold_s) {"
+  replacement: "current_hold_s_ + dt_s < 0.0) {"
   targets: unit_control
   tests: "^unit_control$"
 - id: control-stale-path-accepted
