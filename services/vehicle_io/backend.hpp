@@ -28,6 +28,11 @@ struct Setpoint {
   double v_eta_m_s{0.0};    ///< leftward, body frame, m/s
   double omega_rad_s{0.0};  ///< yaw rate, CCW positive, rad/s
   double depth_m{-1.0};     ///< depth target, positive down, m; < 0 holds the present depth
+  /// The command gate's failsafe (the velocities above are then zero): the backend stops
+  /// the vehicle the safest way it can and never disarms it. sim: brakes to zero velocity
+  /// on a measured velocity (sensor ideal, dvl), zero thrust without one (none); mavlink:
+  /// neutral sticks (x = y = r = 0, z = 500: ALT_HOLD holds depth), still armed.
+  bool failsafe{false};
 };
 
 /// What the vehicle reports of itself (what a real vehicle's sensors can tell).

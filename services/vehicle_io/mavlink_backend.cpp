@@ -116,8 +116,10 @@ void MavlinkBackend::apply(const Setpoint& sp, bool armed) {
   in.depth_m = m_.depth_m;
   in.depth_known = session_.vehicle().pressure_s >= 0.0 && !m_.telemetry_stale;
   // Disarmed (our wish): neutral sticks, still sent (ArduSub ignores them while disarmed).
-  session_.set_sticks(armed ? mav::sticks_for(in, p_.feed_forward, p_.ardusub, p_.gcs.target_system)
-                            : mav::neutral_sticks(p_.gcs.target_system));
+  // Failsafe: neutral sticks too, and the arming wish unchanged: never disarm for it.
+  session_.set_sticks(armed && !sp.failsafe
+                          ? mav::sticks_for(in, p_.feed_forward, p_.ardusub, p_.gcs.target_system)
+                          : mav::neutral_sticks(p_.gcs.target_system));
   session_.set_arm_wanted(armed);
 }
 

@@ -84,6 +84,7 @@ SimBackend::SimBackend(const scenario::Scenario& sc, const SimBackendParams& p)
 
 void SimBackend::apply(const Setpoint& sp, bool armed) {
   vehicle_.set_armed(armed);
+  vehicle_.set_failsafe(sp.failsafe);
   vehicle_.set_setpoint({sp.v_xi_m_s, sp.v_eta_m_s, sp.omega_rad_s});
   // The 3-DoF dynamics hold depth; targets are followed by a first-order lag standing in
   // for the autopilot's depth hold, which keeps acting while the horizontal thrusters are

@@ -130,7 +130,8 @@ class Node {
       update_writer_alive();
       const sim::GateOutput g = gate_.update(now_s);
       const bool changed = note_failsafe(g);
-      be_.apply({g.setpoint.u_m_s, g.setpoint.v_m_s, g.setpoint.r_rad_s, g.failsafe ? -1.0 : depth_target_m_},
+      be_.apply({g.setpoint.u_m_s, g.setpoint.v_m_s, g.setpoint.r_rad_s, g.failsafe ? -1.0 : depth_target_m_,
+                 g.failsafe},
                 gate_.armed());
       if (accepted_seq_ != applied_seq_ && !g.failsafe) {
         // The latency budget's last hop: when the newest accepted command reached the backend.

@@ -16,15 +16,21 @@ using cohelm::testing::Process;
 
 namespace {
 
-// The failsafe's own behaviour (zero setpoints: the onboard controller brakes to rest) with
-// the true velocity; with the default `none` sensor the estimate's accelerometer bias leaves
-// ~0.2 N and ~1 cm/s of creep in failsafe (issue 15's follow-up, in the issue note).
+// The failsafe with a measured velocity (zero setpoints: the onboard controller brakes to
+// rest and holds it), here the true velocity; with the default `none` sensor the failsafe
+// cuts the thrust instead (the last test).
 const std::vector<std::string> kIdealSensor{"--set", "sim.velocity_sensor.kind=ideal"};
 constexpr double kTimeoutS = 0.25;     // command.timeout_s default
 constexpr double kRampS = 1.0;         // command.ramp_time_s default
 constexpr double kStateCycleS = 0.02;  // rates.state_hz default 50
 // Scheduling slack for a loaded 2-core machine: the DDS hop and a late wake-up.
 constexpr double kSlackS = 0.015;
+// The `none` failsafe case: the hull coasts on its damping for kCoastS, then moves less
+// than kCreepBoundM in the kCreepWindowS after that (measured: see the test's output and
+// services/vehicle_io/README.md).
+constexpr double kCoastS = 12.0;
+constexpr double kCreepWindowS = 3.0;
+constexpr double kCreepBoundM = 0.03;
 
 std::unique_ptr<Process> command_pub(const std::string& label, const std::vector<std::string>& extra = {}) {
   std::vector<std::string> argv{bin("cohelm-topic"),
@@ -144,4 +150,65 @@ TEST(VehicleIoFailsafe, SilentButAliveWriterTimesOutWithoutBeingLost) {
     EXPECT_EQ(r.v.failsafe_reason, cohelm_vehicle_FAILSAFE_COMMAND_TIMEOUT);
   }
   EXPECT_GE(after.back().v.commands_applied, 95u);
+}
+
+// Issue 15's failsafe creep: with the default velocity sensor `none` the vehicle cannot
+// brake on a velocity it does not measure (its estimate's accelerometer bias held ~0.2 N
+// and ~1 cm/s in failsafe before), so the failsafe cuts the thrust while the vehicle stays
+// armed: the thrusters spin down, the hull coasts to rest on its own damping and stays.
+TEST(VehicleIoFailsafe, WithoutVelocitySensorTheFailsafeCutsTheThrustAndTheVehicleCoastsToRest) {
+  dds::Participant pp(dds::resolve_domain(std::nullopt));
+  Collector<Truth> truth(pp, dds::topics::kSimTruth);
+  Collector<State> state(pp, dds::topics::kVehicleState);
+  auto vio = start_vehicle_io();  // the default sensor: none
+  auto pub = command_pub("pub");
+  ASSERT_TRUE(state.wait_for([](const State& s) { return !s.failsafe; }, 15.0))
+      << "commands never took effect";
+  sleep_s(3.0);
+  Truth cruising{};
+  ASSERT_TRUE(truth.latest(cruising));
+  EXPECT_GT(cruising.u_m_s, 0.15) << "the feed-forward alone drives it near the commanded 0.2 m/s";
+
+  const double t_kill = mono_now();
+  pub->signal(SIGKILL);
+  Received<State> fs{};
+  ASSERT_TRUE(state.wait_for([](const State& s) { return s.failsafe; }, 3.0, &fs, t_kill));
+  sleep_s(kCoastS + kCreepWindowS + 0.2);
+  for (const auto& r : state.since(fs.recv_s)) {
+    EXPECT_TRUE(r.v.failsafe);
+    EXPECT_TRUE(r.v.armed) << "the failsafe never disarms";
+  }
+  const auto after = truth.since(fs.recv_s);
+  ASSERT_GT(after.size(), 500u);
+  double max_thrust = 0.0, rise = 0.0, last_speed = 1e9;
+  double t_creep0 = -1.0, x0 = 0.0, y0 = 0.0, creep = 0.0, speed_end = 0.0;
+  for (const auto& r : after) {
+    const double t = r.recv_s - fs.recv_s;
+    const double speed = std::hypot(r.v.u_m_s, r.v.v_m_s);
+    if (t > 1.0) {  // the thrusters' 0.08 s lag has spun them down by 1e-5 of their force
+      for (double f : {r.v.thrust_n_0, r.v.thrust_n_1, r.v.thrust_n_2, r.v.thrust_n_3})
+        max_thrust = std::max(max_thrust, std::abs(f));
+    }
+    if (t > 0.5) {
+      rise = std::max(rise, speed - last_speed);
+      last_speed = speed;
+    }
+    if (t >= kCoastS && t_creep0 < 0.0) {
+      t_creep0 = t;
+      x0 = r.v.x_m;
+      y0 = r.v.y_m;
+    }
+    if (t_creep0 >= 0.0 && t <= t_creep0 + kCreepWindowS) {
+      creep = std::hypot(r.v.x_m - x0, r.v.y_m - y0);
+      speed_end = speed;
+    }
+  }
+  std::printf(
+      "none: largest thruster force from 1 s after the failsafe %.2e N, largest speed rise %.2e m/s, "
+      "travelled "
+      "%.4f m from %.1f to %.1f s after it (speed then %.4f m/s)\n",
+      max_thrust, rise, creep, kCoastS, kCoastS + kCreepWindowS, speed_end);
+  EXPECT_LT(max_thrust, 1e-3) << "zero thrust commands: the thrusters have spun down";
+  EXPECT_LE(rise, 1e-6) << "a passive hull in still water only slows down";
+  EXPECT_LT(creep, kCreepBoundM);
 }

@@ -101,3 +101,103 @@ TEST(VelocitySensor, ParsesNamesAndRejectsBadParameters) {
   p.model_time_s = 0.0;
   EXPECT_THROW(VelocityEstimator(p, HydroParams{}), std::invalid_argument);
 }
+
+namespace {
+
+struct AfterFailsafe {
+  double max_thrust_n_after_1s;  // largest |thruster force| of any thruster from 1 s after the failsafe
+  double speed_at_3s_m_s;        // true ground speed 3 s after the failsafe
+  double creep_m;                // distance travelled from 6 s to 9 s after the failsafe
+  double rest_creep_m;           // distance travelled in 13 s of failsafe from the start at rest
+  bool speed_never_rose;         // true ground speed non-increasing from 0.5 s after the failsafe
+};
+
+// 5 s at 0.2 m/s forward, then the failsafe (zero setpoint) for 9 s; and 13 s of failsafe
+// from the start at rest (before the fix, `none` braked there on an estimate whose
+// accelerometer bias pushed it at ~1 cm/s).
+AfterFailsafe failsafe_run(VelocitySensorKind kind) {
+  SimVehicleParams p;
+  p.velocity_sensor.kind = kind;
+  AfterFailsafe out{0.0, 0.0, 0.0, 0.0, true};
+  auto speed = [](const SimVehicle& v) {
+    return std::hypot(v.body_velocity().u_m_s, v.body_velocity().v_m_s);
+  };
+  {
+    SimVehicle v(p, {0.0, 0.0, 0.0});
+    v.set_setpoint({0.2, 0.0, 0.0});
+    for (int i = 0; i < 250; ++i) v.step(0.02);
+    v.set_setpoint({0.0, 0.0, 0.0});
+    v.set_failsafe(true);
+    double last = speed(v);
+    cohelm::geometry::Pose2 at6{};
+    for (int i = 1; i <= 450; ++i) {
+      v.step(0.02);
+      const double t = 0.02 * i;
+      if (t > 1.0)
+        for (double f : v.thrusts())
+          out.max_thrust_n_after_1s = std::max(out.max_thrust_n_after_1s, std::abs(f));
+      if (t > 0.5 && speed(v) > last + 1e-12) out.speed_never_rose = false;
+      last = speed(v);
+      if (i == 150) out.speed_at_3s_m_s = speed(v);
+      if (i == 300) at6 = v.pose();
+    }
+    out.creep_m = std::hypot(v.pose().x - at6.x, v.pose().y - at6.y);
+  }
+  {
+    SimVehicle v(p, {0.0, 0.0, 0.0});
+    v.set_failsafe(true);
+    const cohelm::geometry::Pose2 at0 = v.pose();
+    for (int i = 0; i < 650; ++i) v.step(0.02);
+    out.rest_creep_m = std::hypot(v.pose().x - at0.x, v.pose().y - at0.y);
+  }
+  std::printf(
+      "%s failsafe: thrust after 1 s <= %.2e N, speed 3 s after %.4f m/s, travelled %.4f m from 6 to 9 s, "
+      "%.5f m in 13 s from rest\n",
+      to_string(kind), out.max_thrust_n_after_1s, out.speed_at_3s_m_s, out.creep_m, out.rest_creep_m);
+  return out;
+}
+
+}  // namespace
+
+TEST(VelocitySensor, FailsafeWithoutVelocitySensorCutsTheThrustInsteadOfBrakingOnAnEstimate) {
+  SimVehicleParams p;
+  p.velocity_sensor.kind = VelocitySensorKind::kNone;
+  SimVehicle v(p, {0.0, 0.0, 0.0});
+  v.set_setpoint({0.2, 0.0, 0.0});
+  for (int i = 0; i < 100; ++i) v.step(0.02);
+  EXPECT_TRUE(v.thrust_enabled());
+  v.set_setpoint({});
+  v.set_failsafe(true);
+  EXPECT_TRUE(v.armed()) << "the failsafe never disarms";
+  EXPECT_FALSE(v.thrust_enabled());
+  v.step(0.02);
+  for (double c : v.allocation().thrust_n) EXPECT_EQ(c, 0.0) << "zero thrust commands at once";
+
+  const AfterFailsafe none = failsafe_run(VelocitySensorKind::kNone);
+  EXPECT_LT(none.max_thrust_n_after_1s, 1e-3) << "the thrusters spin down with their 0.08 s lag";
+  EXPECT_TRUE(none.speed_never_rose) << "a passive hull in still water only slows down";
+  EXPECT_LT(none.speed_at_3s_m_s, 0.2 * 0.5);
+  EXPECT_EQ(none.rest_creep_m, 0.0) << "no thrust, no current: it does not move at all";
+}
+
+TEST(VelocitySensor, FailsafeWithAMeasuredVelocityBrakesToZeroAndHoldsIt) {
+  for (VelocitySensorKind kind : {VelocitySensorKind::kIdeal, VelocitySensorKind::kDvl}) {
+    SimVehicleParams p;
+    p.velocity_sensor.kind = kind;
+    SimVehicle v(p, {0.0, 0.0, 0.0});
+    v.set_setpoint({0.2, 0.0, 0.0});
+    for (int i = 0; i < 100; ++i) v.step(0.02);
+    v.set_setpoint({});
+    v.set_failsafe(true);
+    EXPECT_TRUE(v.thrust_enabled()) << to_string(kind) << ": it brakes";
+    const AfterFailsafe r = failsafe_run(kind);
+    // Braking is faster than coasting: far below the passive hull's 0.067 m/s 3 s after.
+    // ideal holds exactly zero; the DVL's error (fix bias 2 mm/s, noise 5 mm/s, dropouts,
+    // the accelerometer bias between fixes) is what remains: measured 8.2 mm/s, 2.3 cm
+    // from 6 to 9 s, 6.8 cm in 13 s from rest (5 mm/s).
+    const bool ideal = kind == VelocitySensorKind::kIdeal;
+    EXPECT_LT(r.speed_at_3s_m_s, ideal ? 1e-4 : 0.015) << to_string(kind);
+    EXPECT_LT(r.creep_m, ideal ? 1e-4 : 0.04) << to_string(kind);
+    EXPECT_LT(r.rest_creep_m, ideal ? 1e-4 : 0.12) << to_string(kind);
+  }
+}

@@ -27,8 +27,15 @@ SimVehicle::SimVehicle(const SimVehicleParams& params, const geometry::Pose2& st
       estimator_(params.velocity_sensor, params.hydro, {}) {}
 
 void SimVehicle::set_armed(bool armed) {
-  if (armed_ && !armed) controller_.reset();
+  const bool was = thrust_enabled();
   armed_ = armed;
+  if (was && !thrust_enabled()) controller_.reset();
+}
+
+void SimVehicle::set_failsafe(bool failsafe) {
+  const bool was = thrust_enabled();
+  failsafe_ = failsafe;
+  if (was && !thrust_enabled()) controller_.reset();
 }
 
 void SimVehicle::step(double dt_s) {
@@ -41,7 +48,7 @@ void SimVehicle::step(double dt_s) {
 }
 
 void SimVehicle::substep(double h) {
-  if (armed_) {
+  if (thrust_enabled()) {
     const Tau desired = controller_.update(setpoint_, estimator_.estimate(), h);
     allocation_ = allocator_.allocate(desired);
     controller_.set_achieved(allocation_.achieved);

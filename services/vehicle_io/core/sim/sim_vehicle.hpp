@@ -7,6 +7,11 @@
 //   the allocation; the model integrates (RK4) under the thrusters' force and the current;
 //   the current advances.
 // Disarmed: thrust commands are zero and the controller is reset (a passive hull).
+// Failsafe (set_failsafe, the command gate's flag): the vehicle stops the safest way its
+// sensor allows. With a velocity measurement (ideal, dvl) the controller brakes to zero
+// velocity and holds it; without one (none) the thrust commands are zero, as disarmed,
+// while it stays armed: braking on a hull-model estimate with accelerometer bias would
+// push the vehicle at ~1 cm/s instead (issue 15's failsafe creep).
 //
 // Pure and deterministic for a given CurrentParams::seed; a value type, thread-compatible.
 #pragma once
@@ -42,6 +47,12 @@ class SimVehicle {
   void set_setpoint(const BodyVelocity& setpoint) { setpoint_ = setpoint; }
   /// Disarming zeroes the thrust commands (the thrusters spin down with their lag).
   void set_armed(bool armed);
+  /// The failsafe: a zero setpoint held by the controller when the sensor measures the
+  /// velocity (ideal, dvl); zero thrust commands and the controller reset with none.
+  void set_failsafe(bool failsafe);
+  bool failsafe() const { return failsafe_; }
+  /// True when the controller drives the thrusters (armed, and not cut by the failsafe).
+  bool thrust_enabled() const { return armed_ && !(failsafe_ && cuts_thrust_in_failsafe()); }
 
   /// Advances by dt_s in equal internal steps of at most 1/integration_rate_hz. A dt_s that
   /// is not positive and finite does nothing.
@@ -68,6 +79,7 @@ class SimVehicle {
 
  private:
   void substep(double h);
+  bool cuts_thrust_in_failsafe() const { return params_.velocity_sensor.kind == VelocitySensorKind::kNone; }
 
   SimVehicleParams params_;
   RigidBodyModel model_;
@@ -79,6 +91,7 @@ class SimVehicle {
   BodyVelocity setpoint_{};
   Allocation allocation_{};
   bool armed_{true};
+  bool failsafe_{false};
   double time_s_{0.0};
 };
 
