@@ -235,9 +235,10 @@ ReferenceTracker::ReferenceTracker(const ReferenceTrackerParams& p) : p_(p) { va
 void ReferenceTracker::reset() {
   s_.reset();
   s_max_.reset();
+  s_min_.reset();
 }
 
-std::optional<PathError> ReferenceTracker::evaluate(const Path& path, const Pose2& q) const {
+std::optional<PathError> ReferenceTracker::evaluate(const Path& path, const Pose2& q, Travel travel) const {
   if (path.empty()) return std::nullopt;
   const Vec2 pos = q.position();
   double centre = 0.0;
@@ -245,10 +246,13 @@ std::optional<PathError> ReferenceTracker::evaluate(const Path& path, const Pose
     centre = *s_;
   } else {
     // (Re-)acquisition: the global closest point, if near enough and not ahead of where
-    // the vehicle has been.
-    const Projection near = path.project(pos, s_max_);
+    // the vehicle has been (in its direction of travel).
+    const bool up = travel == Travel::kIncreasing;
+    const std::optional<double> farthest = up ? s_max_ : s_min_;
+    const Projection near = path.project(pos, farthest);
     if (near.distance_m > p_.max_distance_m) return std::nullopt;
-    if (s_max_ && near.s_m > *s_max_ + p_.window_m) return std::nullopt;
+    if (farthest && (up ? near.s_m > *farthest + p_.window_m : near.s_m < *farthest - p_.window_m))
+      return std::nullopt;
     centre = near.s_m;
   }
   const double lo = std::max(0.0, centre - p_.window_m);
@@ -275,11 +279,12 @@ std::optional<PathError> ReferenceTracker::evaluate(const Path& path, const Pose
   return pe;
 }
 
-std::optional<PathError> ReferenceTracker::update(const Path& path, const Pose2& q) {
-  std::optional<PathError> pe = evaluate(path, q);
+std::optional<PathError> ReferenceTracker::update(const Path& path, const Pose2& q, Travel travel) {
+  std::optional<PathError> pe = evaluate(path, q, travel);
   if (pe) {
     s_ = pe->proj.s_m;
     s_max_ = s_max_ ? std::max(*s_max_, *s_) : *s_;
+    s_min_ = s_min_ ? std::min(*s_min_, *s_) : *s_;
   } else {
     s_.reset();
   }

@@ -97,7 +97,12 @@ std::vector<double> line_crossings(const Path& path, Vec2 p, Vec2 dir);
 // reference when that is farther than max_distance_m. Without a previous s (first update,
 // or after the reference was lost) it acquires at the global closest point within
 // max_distance_m, but never more than window_m beyond the farthest s tracked since
-// reset(): a vehicle that leaves the path cannot pick it up again further on.
+// reset(): a vehicle that leaves the path cannot pick it up again further on. A reversing
+// trial (travel toward decreasing s, issue 15) passes Travel::kDecreasing: "further on"
+// is then below the smallest s tracked.
+
+/// Which way along the path a trial makes progress.
+enum class Travel { kIncreasing, kDecreasing };
 
 struct ReferenceTrackerParams {
   double max_distance_m{
@@ -112,21 +117,24 @@ class ReferenceTracker {
  public:
   explicit ReferenceTracker(const ReferenceTrackerParams& p = {});
   /// The reference for pose q (nullopt: none), from the tracker's state, which is not changed.
-  std::optional<PathError> evaluate(const Path& path, const Pose2& q) const;
+  std::optional<PathError> evaluate(const Path& path, const Pose2& q,
+                                    Travel travel = Travel::kIncreasing) const;
   /// evaluate() and keep the result as the new state.
-  std::optional<PathError> update(const Path& path, const Pose2& q);
+  std::optional<PathError> update(const Path& path, const Pose2& q, Travel travel = Travel::kIncreasing);
   /// Forget the previous s and the farthest s (a new trial).
   void reset();
   /// The last tracked s; empty when there is no reference.
   std::optional<double> s() const { return s_; }
-  /// The farthest s tracked since reset().
+  /// The largest and smallest s tracked since reset().
   std::optional<double> s_max() const { return s_max_; }
+  std::optional<double> s_min() const { return s_min_; }
   const ReferenceTrackerParams& params() const { return p_; }
 
  private:
   ReferenceTrackerParams p_;
   std::optional<double> s_;
   std::optional<double> s_max_;
+  std::optional<double> s_min_;
 };
 
 }  // namespace cohelm::geometry

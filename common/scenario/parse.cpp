@@ -23,7 +23,9 @@ constexpr double kStartTolerance_m = 1e-3;        // explicit segment start vs t
 constexpr double kStartTolerance_deg = 0.1;       // explicit segment heading vs the chain
 constexpr double kJointSnap_m = 1e-3;             // a tag this close to a joint is "at" it
 constexpr double kCurvatureTolerance_1_m = 5e-3;  // stated vs derived curvature_after
-constexpr double kPoolSample_m = 0.01;            // spacing of the path's inside-the-pool check
+// A tag's curvature before it is taken this far before its s (tags are snapped onto joints).
+constexpr double kBeforeJointM = 1e-6;
+constexpr double kPoolSample_m = 0.01;  // spacing of the path's inside-the-pool check
 
 double deg2rad(double d) { return d * kPi / 180.0; }
 double rad2deg(double r) { return r * 180.0 / kPi; }
@@ -370,6 +372,8 @@ void parse_tags(const Reader& rd, const YAML::Node& root, Scenario& sc, std::vec
     tag.yaw_rad = geometry::wrap_pi(sc.path.pose_at(tag.s_m).theta + deg2rad(yaw_deg));
     // At a joint, Path::curvature_at gives the segment that starts there: the curvature after.
     tag.curvature_after_1_m = sc.path.curvature_at(tag.s_m);
+    // Just before s_m: the segment that ends at the joint (or holds s_m).
+    tag.curvature_before_1_m = sc.path.curvature_at(std::max(0.0, tag.s_m - kBeforeJointM));
     if (const auto stated = rd.opt_number(t, p, "curvature_after_1_m")) {
       if (std::abs(*stated - tag.curvature_after_1_m) > kCurvatureTolerance_1_m) {
         rd.fail(join(p, "curvature_after_1_m"),
@@ -429,7 +433,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source_name) 
   const Reader rd(source_name);
   rd.expect_map(root, "",
                 {"name", "description", "pool", "tag_family", "tape_width_m", "colours", "path", "gaps",
-                 "tags", "targets", "vehicle_start", "goal_s_m"});
+                 "tags", "targets", "vehicle_start", "goal_s_m", "direction"});
   Scenario sc{};
   sc.name = rd.string(root, "", "name");
   if (const YAML::Node d = root["description"]; d.IsDefined() && !d.IsScalar()) {
@@ -455,6 +459,8 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source_name) 
     }
   }
 
+  if (root["direction"].IsDefined())
+    sc.reverse = rd.choice(root, "", "direction", {"forward", "reverse"}) == "reverse";
   parse_path(rd, root, sc);
   parse_gaps(rd, root, sc);
   std::vector<Footprint> objects;
@@ -475,11 +481,13 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& source_name) 
       rd.fail("vehicle_start", "is not inside the pool", vs);
     }
   } else {
-    sc.vehicle_start = sc.path_start;
+    // Reversing starts at the path's end, heading along the path (it backs toward s = 0).
+    sc.vehicle_start = sc.reverse ? sc.path.pose_at(sc.path.length()) : sc.path_start;
   }
-  sc.goal_s_m = sc.path.length();
+  sc.goal_s_m = sc.reverse ? 0.0 : sc.path.length();
   if (root["goal_s_m"].IsDefined()) {
-    sc.goal_s_m = rd.ranged(root, "", "goal_s_m", 0.0, sc.path.length(), true);
+    // Forward (0, length]; reversing [0, length] (the goal is approached from above).
+    sc.goal_s_m = rd.ranged(root, "", "goal_s_m", 0.0, sc.path.length(), !sc.reverse);
   }
   return sc;
 }

@@ -32,6 +32,9 @@ Truth Scenario::truth(const geometry::Pose2& q, std::optional<double> s_hint) co
 // --- Ground truth tracked by continuity (issue 15) -----------------------------------
 
 namespace {
+geometry::Travel travel(const Scenario& sc) {
+  return sc.reverse ? geometry::Travel::kDecreasing : geometry::Travel::kIncreasing;
+}
 Truth to_truth(const Scenario& sc, const geometry::PathError& pe) {
   return {pe.proj.s_m,     pe.err.e1,  pe.err.e2, pe.err.e3, pe.proj.curvature_1_m, sc.in_gap(pe.proj.s_m),
           pe.proj.segment, pe.proj.ref};
@@ -39,19 +42,19 @@ Truth to_truth(const Scenario& sc, const geometry::PathError& pe) {
 }  // namespace
 
 std::optional<Truth> TruthTracker::evaluate(const Scenario& sc, const geometry::Pose2& q) const {
-  const std::optional<geometry::PathError> pe = tr_.evaluate(sc.path, q);
+  const std::optional<geometry::PathError> pe = tr_.evaluate(sc.path, q, travel(sc));
   if (!pe) return std::nullopt;
   return to_truth(sc, *pe);
 }
 
 std::optional<Truth> TruthTracker::update(const Scenario& sc, const geometry::Pose2& q) {
-  const std::optional<geometry::PathError> pe = tr_.update(sc.path, q);
+  const std::optional<geometry::PathError> pe = tr_.update(sc.path, q, travel(sc));
   if (!pe) return std::nullopt;
   return to_truth(sc, *pe);
 }
 
 bool TruthTracker::at_goal(const Scenario& sc, const Truth& t, const geometry::Pose2& q) const {
-  if (t.s_m < sc.goal_s_m) return false;
+  if (sc.reverse ? t.s_m > sc.goal_s_m : t.s_m < sc.goal_s_m) return false;
   return geometry::norm(q.position() - sc.path.pose_at(sc.goal_s_m).position()) <=
          tr_.params().max_distance_m;
 }

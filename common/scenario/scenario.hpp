@@ -56,6 +56,9 @@ struct Tag {
   double yaw_rad;
   double size_m;
   double curvature_after_1_m;
+  /// Curvature of the path up to this tag (the segment ending at s_m, or holding it), 1/m:
+  /// what a vehicle reversing past the tag (toward decreasing s) meets after it.
+  double curvature_before_1_m{0.0};
 };
 
 /// A circular visual target with `slits` radial slits (the paper's object-recognition task).
@@ -90,8 +93,9 @@ class TruthTracker {
   std::optional<Truth> evaluate(const Scenario& sc, const geometry::Pose2& q) const;
   /// evaluate() and keep the result as the state.
   std::optional<Truth> update(const Scenario& sc, const geometry::Pose2& q);
-  /// The goal: a tracked reference at s >= goal_s_m with the reference point q within
-  /// max_distance_m of the path's goal point (s alone is not enough).
+  /// The goal: a tracked reference at s >= goal_s_m (a reversing scenario: s <= goal_s_m)
+  /// with the reference point q within max_distance_m of the path's goal point (s alone is
+  /// not enough).
   bool at_goal(const Scenario& sc, const Truth& t, const geometry::Pose2& q) const;
   void reset() { tr_.reset(); }
   const geometry::ReferenceTracker& tracker() const { return tr_; }
@@ -122,7 +126,11 @@ struct Scenario {
   std::vector<geometry::SegmentSpec> segments;
   geometry::Path path;
   geometry::Pose2 vehicle_start;
-  double goal_s_m;              ///< arc length at which a run is finished, in (0, path length]
+  double goal_s_m;  ///< arc length at which a run is finished, in (0, path length]; reverse: [0, length)
+  /// Issue 15, reversing: the trial is driven backwards (V < 0) along the path toward
+  /// decreasing s, heading along the path (e3 = 0 as forward), from its end to goal_s_m
+  /// near its start (file key `direction: reverse`).
+  bool reverse{false};
   double tape_width_m;          ///< width of the tape, m, centred on the path
   std::vector<Gap> gaps;        ///< sorted by s_start_m, not overlapping
   std::vector<Tag> tags;        ///< in file order, ids unique
@@ -136,6 +144,15 @@ struct Scenario {
   /// s_hint (the previous s) keeps the reference on the same leg where two legs are
   /// about equally close (geometry::Path::project).
   Truth truth(const geometry::Pose2& q, std::optional<double> s_hint = std::nullopt) const;
+  /// +1 when the trial travels toward increasing s, -1 when it reverses.
+  double travel_sign() const { return reverse ? -1.0 : 1.0; }
+  /// The curvature a vehicle meets once past the tag in the trial's direction of travel
+  /// (mission/path's Tag.curvature_1_m): curvature_after_1_m forward, curvature_before_1_m
+  /// reversing. Signs are the path's (> 0 turns left along increasing s), which is also
+  /// the vehicle's heading when it reverses.
+  double travel_curvature(const Tag& t) const {
+    return reverse ? t.curvature_before_1_m : t.curvature_after_1_m;
+  }
   /// The tag with this id, or nullptr. The pointer lives as long as this Scenario.
   const Tag* find_tag(int id) const;
 };

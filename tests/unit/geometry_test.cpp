@@ -279,6 +279,45 @@ TEST(ReferenceTracker, WanderOffGivesNoReferenceAndComesBackWithoutSkippingAhead
   EXPECT_FALSE(tr.s_max().has_value());
 }
 
+TEST(ReferenceTracker, ReversingFollowsTheUBackwardsWithDecreasingS) {
+  // Issue 15, reversing: from the path's end back to its start, heading along the path,
+  // 0.1 m to the left with heading errors of +-0.3 rad: s decreases smoothly, never a far
+  // leg, and the crossings equal path_error's.
+  const Path path = u_path();
+  ReferenceTracker tr;
+  double prev = path.length() + 1.0;
+  for (double s = path.length() - 0.05; s > 0.05; s -= 0.01) {
+    const Pose2 on = path.pose_at(s);
+    const Vec2 off = rotate({0.0, 0.1}, on.theta);
+    const Pose2 q{on.x + off.x, on.y + off.y, wrap_pi(on.theta + 0.3 * std::sin(3.0 * s))};
+    const std::optional<PathError> pe = tr.update(path, q, Travel::kDecreasing);
+    ASSERT_TRUE(pe.has_value()) << "s " << s;
+    EXPECT_NEAR(pe->proj.s_m, path_error(path, q, pe->proj.s_m).proj.s_m, 1e-9) << "s " << s;
+    EXPECT_LT(pe->proj.s_m, prev + 0.02) << "s " << s;
+    EXPECT_NEAR(pe->proj.s_m, s, 0.15) << "s " << s;
+    prev = pe->proj.s_m;
+  }
+  EXPECT_LT(prev, 0.2);
+  EXPECT_LT(*tr.s_min(), 0.2);
+}
+
+TEST(ReferenceTracker, ReversingNeverReacquiresAheadInItsDirectionOfTravel) {
+  // Reversing along the last leg (s 6.8), the vehicle drifts off toward the first leg
+  // 1.7 m away: no reference there, which lies "further on" (lower s) for a reversing
+  // trial; back over the last leg it is picked up again. Forward travel would accept the
+  // first leg (lower s is behind it), which is what the direction is for.
+  const Path path = u_path();
+  ReferenceTracker tr;
+  ASSERT_TRUE(tr.update(path, {2.4, 2.25, 0.0}, Travel::kDecreasing).has_value());
+  EXPECT_NEAR(*tr.s(), 6.8, 0.01);  // the last leg starts at s 5.90, x 1.5
+  for (double y = 2.25; y >= 0.6; y -= 0.01) tr.update(path, {2.4, y, 0.0}, Travel::kDecreasing);
+  EXPECT_FALSE(tr.update(path, {2.4, 0.55, 0.0}, Travel::kDecreasing).has_value());
+  EXPECT_TRUE(tr.evaluate(path, {2.4, 0.55, 0.0}, Travel::kIncreasing).has_value());
+  const std::optional<PathError> back = tr.update(path, {2.6, 2.2, 0.0}, Travel::kDecreasing);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_NEAR(back->proj.s_m, 7.0, 0.05);
+}
+
 TEST(ReferenceTracker, FollowsTheUTurnAndAgreesWithPathErrorOnThePath) {
   // Along the whole path 0.1 m to the left with heading errors of +-0.3 rad: the tracker
   // gives the lateral crossing path_error gives there (no far leg is near), s increases.

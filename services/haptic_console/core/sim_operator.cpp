@@ -99,6 +99,10 @@ SimOperator::SimOperator(const OperatorParams& p, OperatorWorld world, const Yaw
     require(std::isfinite(g.s_start_m) && std::isfinite(g.s_end_m) && g.s_start_m < g.s_end_m, kWhere,
             "a gap needs finite s_start_m < s_end_m");
   }
+  if (world_.reverse) {
+    require_key(p.preview_m <= p.view_behind_m, kWhere, "preview_m",
+                "must be at most view_behind_m when reversing");
+  }
   target_done_.assign(world_.targets.size(), 0);
   delay_s_ = p.reaction_delay_s;
 }
@@ -123,8 +127,15 @@ SimOperator::Percept SimOperator::perceive(const OperatorInputs& in) {
   const geometry::Projection near = path.project(q.position(), s_hint_);
   s_hint_ = near.s_m;
   pc.in_gap = in_gap(near.s_m);
-  pc.at_end = path.length() - near.s_m <= p_.stop_before_end_m;
-  pc.speed_m_s = geometry::norm(in.velocity_body_m_s);
+  // Reversing (issue 15) mirrors what it looks at: the travel direction is the vehicle's
+  // backward axis, the tape it follows lies toward lower s, the end it stops at is s = 0.
+  // In travel coordinates (x_t = sign * xi, y_t = sign * eta) every bearing below is taken
+  // from the travel direction, so "omega = K bearing" turns the travel direction toward
+  // the point either way; the speed it perceives is signed like V.
+  const double sign = world_.reverse ? -1.0 : 1.0;
+  const double view_travel_m = world_.reverse ? p_.view_behind_m : p_.view_ahead_m;
+  pc.at_end = (world_.reverse ? near.s_m : path.length() - near.s_m) <= p_.stop_before_end_m;
+  pc.speed_m_s = sign * geometry::norm(in.velocity_body_m_s);
 
   // First-order Gauss-Markov noise on the bearings it reads off the image (one process per
   // point), stepped at the perception rate so its variance does not depend on the rate.
@@ -149,11 +160,13 @@ SimOperator::Percept SimOperator::perceive(const OperatorInputs& in) {
   Vec2 aim_body{};
   double best_xi = -std::numeric_limits<double>::infinity();
   bool near_done = false;
-  const double reach = std::hypot(p_.view_ahead_m, p_.view_half_width_m);
-  for (double s = near.s_m; s <= std::min(path.length(), near.s_m + reach); s += kTapeSampleM) {
-    const Vec2 b = geometry::world_to_body(q, path.pose_at(s).position());
+  const double reach = std::hypot(view_travel_m, p_.view_half_width_m);
+  const double s_stop =
+      world_.reverse ? std::max(0.0, near.s_m - reach) : std::min(path.length(), near.s_m + reach);
+  for (double s = near.s_m; sign * (s_stop - s) >= 0.0; s += sign * kTapeSampleM) {
+    const Vec2 b = sign * geometry::world_to_body(q, path.pose_at(s).position());
     const bool visible =
-        !in_gap(s) && b.x > 0.0 && b.x <= p_.view_ahead_m && std::abs(b.y) <= p_.view_half_width_m;
+        !in_gap(s) && b.x > 0.0 && b.x <= view_travel_m && std::abs(b.y) <= p_.view_half_width_m;
     if (!near_done && b.x >= p_.near_m) {
       near_done = true;
       if (visible) {
@@ -182,10 +195,10 @@ SimOperator::Percept SimOperator::perceive(const OperatorInputs& in) {
   } else if (has_memory_) {
     // Nothing usable in view: steer along the line where the tape was last seen going,
     // placed by the motion of the surface in the image.
-    const Vec2 dir{std::cos(memory_heading_), std::sin(memory_heading_)};
+    const Vec2 dir{sign * std::cos(memory_heading_), sign * std::sin(memory_heading_)};
     const double t = geometry::dot(q.position() - memory_point_, dir);
     const Vec2 aim = memory_point_ + (t + p_.preview_m) * dir;
-    const Vec2 b = geometry::world_to_body(q, aim);
+    const Vec2 b = sign * geometry::world_to_body(q, aim);
     pc.from_memory = true;
     pc.aim_angle_rad = std::atan2(b.y, b.x) + noise_far_rad_;
   }
@@ -343,7 +356,9 @@ OperatorOutputs SimOperator::step(double dt_s, const OperatorInputs& in) {
   out.hand_force_n = arm_.step(dt_s, phi_cmd_, engagement, in.stick);
   out.hand_inertia_kg_m2 = p_.arm.inertia_kg_m2;
 
-  speed_cmd_ += lowpass_gain(dt_s, p_.speed_tc_s) * (wanted_speed(seen) - speed_cmd_);
+  // Reversing: the same speed choice, with the stick pulled back.
+  const double wanted = (world_.reverse ? -1.0 : 1.0) * wanted_speed(seen);
+  speed_cmd_ += lowpass_gain(dt_s, p_.speed_tc_s) * (wanted - speed_cmd_);
   out.stick_x = speed_.stick(speed_cmd_);
   out.speed_wanted_m_s = speed_cmd_;
   out.assist_off = button_timer_s_ > 0.0;

@@ -56,6 +56,10 @@ struct OperatorWorld {
   geometry::Path path;
   std::vector<Gap> gaps;
   std::vector<Target> targets;
+  /// Issue 15: the trial is driven backwards toward decreasing s (mission/path's reverse):
+  /// the operator pulls the stick back, looks behind the vehicle for its aim points (view
+  /// extent view_behind_m, which must then hold preview_m) and stops near the path's start.
+  bool reverse{false};
 };
 
 /// Mirrors control.idl's Mode / AssistReason without depending on DDS or on control's core.

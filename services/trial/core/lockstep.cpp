@@ -31,12 +31,14 @@ hc::OperatorWorld operator_world(const scenario::Scenario& sc) {
   w.path = sc.path;
   for (const auto& g : sc.gaps) w.gaps.push_back({g.s_start_m, g.s_end_m});
   for (const auto& t : sc.targets) w.targets.push_back({t.center, t.radius_m, t.slits});
+  w.reverse = sc.reverse;
   return w;
 }
 
 vision::TagTable tag_table(const scenario::Scenario& sc) {
   vision::TagTable t;
-  for (const auto& tag : sc.tags) t.tags.push_back({tag.id, tag.curvature_after_1_m});
+  for (const auto& tag : sc.tags) t.tags.push_back({tag.id, sc.travel_curvature(tag)});
+  t.reverse = sc.reverse;
   return t;
 }
 
@@ -116,6 +118,7 @@ TrialOutcome run_lockstep_trial(const LockstepConfig& cfg, const scenario::Scena
                      0.0,
                      0.0};
       fr.truth_valid = at_frame.has_value();
+      fr.truth_s_m = at_frame ? at_frame->s_m : 0.0;
       if (cfg.vision_in_loop) {
         shared->render(vehicle.pose(), cfg.camera.distance_m,
                        mix_seed(mix_seed(trial.seed, cfg.camera.noise_seed), frame_index), img);

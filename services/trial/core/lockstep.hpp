@@ -82,6 +82,7 @@ struct FrameRecord {
   bool valid;
   double e2_m, e3_rad, rho_1_m;
   bool truth_valid{true};  ///< false: the vehicle had no reference there (truth_* are 0)
+  double truth_s_m{0.0};   ///< arc length of the true reference point of the frame, m (0 without one)
 };
 
 /// One control step that took a new path sample: the path input the control core got.

@@ -155,7 +155,9 @@ void VisionPipeline::update_tags(const std::vector<TagDetection>& dets, const ge
   } else if (prior_t_ns_) {
     dir = prior_e3_rad_;
   }
-  const geometry::Vec2 t_hat{std::cos(dir), std::sin(dir)};
+  // Reversing, "behind" in the direction of travel is ahead along the vehicle's heading.
+  const double travel = table.reverse ? -1.0 : 1.0;
+  const geometry::Vec2 t_hat{travel * std::cos(dir), travel * std::sin(dir)};
 
   int passed = -1;
   double passed_along = -1e18;

@@ -44,12 +44,18 @@ namespace cohelm::vision {
 /// One entry of the tag table (mission/path).
 struct TagInfo {
   int id{-1};
-  double curvature_after_1_m{0.0};  ///< curvature of the path after the tag, > 0 turns left, 1/m
+  /// curvature of the path after the tag in the direction of travel, > 0 turns left
+  /// (along the path's increasing s, which is the vehicle's heading also when reversing), 1/m
+  double curvature_after_1_m{0.0};
 };
 
 /// Tag id -> curvature after it. Unknown ids are reported in tag_ids but change nothing.
 struct TagTable {
   std::vector<TagInfo> tags;
+  /// Issue 15: the vehicle travels backwards (mission/path's reverse). A tag is then passed
+  /// when it goes from behind the reference point to ahead of it, and the start rule takes
+  /// a tag first seen already ahead.
+  bool reverse{false};
   const TagInfo* find(int id) const;
 };
 

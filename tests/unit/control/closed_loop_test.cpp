@@ -29,6 +29,7 @@ struct RunResult {
   double settle_s{-1.0};      // from then on |e2| < 1 cm and |e3| < 1 deg; -1 never
   double v0_rise_max{0.0};    // largest one-cycle increase of V0
   double v0_rise_clean{0.0};  // ... on cycles neither saturated, clamped nor in the bridge
+  double v0_rise_joint{0.0};  // ... on cycles whose step carried the reference over a segment joint
   int saturated_cycles{0};
   double late_du_max{0.0};  // largest one-cycle change of omega over the last third
   double final_e2{0.0};
@@ -64,13 +65,18 @@ RunResult simulate(const geometry::Path& path, double s0, double e2_0, double e3
       run.measured = false;
       return run;
     }
+    const bool joint = path.segment_at(m.s_m) != path.segment_at(s);
     s = m.s_m;
     const LawOutput law = path_following_law({m.e2_m, m.e3_rad, m.rho_1_m, V}, p);
     const double omega = stick_to_yaw_rate(yaw_rate_to_stick(law.u_rad_s, p), p);
     if (v0_prev >= 0.0) {
       const double rise = law.v0 - v0_prev;
       run.v0_rise_max = std::max(run.v0_rise_max, rise);
-      const bool clean = !law.saturated && !law.fallback && std::abs(law.u_rad_s) >= p.guidance_bridge_rad_s;
+      // The law held the previous segment's curvature over a step that crossed a joint
+      // (zero-order hold): the continuous-time CLF says nothing about that cycle.
+      if (joint) run.v0_rise_joint = std::max(run.v0_rise_joint, rise);
+      const bool clean =
+          !joint && !law.saturated && !law.fallback && std::abs(law.u_rad_s) >= p.guidance_bridge_rad_s;
       if (clean) run.v0_rise_clean = std::max(run.v0_rise_clean, rise);
     }
     if (law.saturated) ++run.saturated_cycles;
@@ -94,6 +100,7 @@ struct Summary {
   double worst_settle_s{0.0};
   double worst_v0_rise{0.0};
   double worst_clean_rise{0.0};
+  double worst_joint_rise{0.0};
   int runs_saturating{0};
 };
 
@@ -112,13 +119,15 @@ Summary sweep(const geometry::Path& path, double s0, double V, double duration_s
       sum.worst_settle_s = std::max(sum.worst_settle_s, r.settle_s);
       sum.worst_v0_rise = std::max(sum.worst_v0_rise, r.v0_rise_max);
       sum.worst_clean_rise = std::max(sum.worst_clean_rise, r.v0_rise_clean);
+      sum.worst_joint_rise = std::max(sum.worst_joint_rise, r.v0_rise_joint);
       if (r.saturated_cycles > 0) ++sum.runs_saturating;
     }
   }
   std::printf(
-      "V %+.2f rho %+.3f: %d/%d settled, worst %.2f s, V0 rise max %.2g (clean %.2g), %d saturating\n", V,
-      path.curvature_at(s0), sum.settled, sum.runs, sum.worst_settle_s, sum.worst_v0_rise,
-      sum.worst_clean_rise, sum.runs_saturating);
+      "V %+.2f rho %+.3f: %d/%d settled, worst %.2f s, V0 rise max %.2g (clean %.2g, at joints %.2g), %d "
+      "saturating\n",
+      V, path.curvature_at(s0), sum.settled, sum.runs, sum.worst_settle_s, sum.worst_v0_rise,
+      sum.worst_clean_rise, sum.worst_joint_rise, sum.runs_saturating);
   return sum;
 }
 
@@ -127,6 +136,9 @@ Summary sweep(const geometry::Path& path, double s0, double V, double duration_s
 // it grows by up to kV0Bridge (measured 5.4e-11 at 0.15 m/s, near the end of a run).
 constexpr double kV0Rounding = 1e-12;
 constexpr double kV0Bridge = 1e-9;
+// On a cycle whose 20 ms step crosses a curvature joint: measured up to 1.9e-4 at 0.3 m/s
+// (2.8e-5 at 0.15 m/s), reversing or forward on s_curve.
+constexpr double kV0JointRise = 5e-4;
 
 geometry::Path line() { return geometry::Path({0, 0, 0.4}, {{12.0, 0.0}}); }
 geometry::Path arc(double rho) { return geometry::Path({0, 0, -0.2}, {{6.0 / std::abs(rho), rho}}); }
@@ -202,6 +214,34 @@ TEST(ClosedLoop, ReversingConverges) {
     EXPECT_LE(s.worst_clean_rise, kV0Rounding);
     EXPECT_LE(s.worst_v0_rise, kV0Bridge);
   }
+}
+
+TEST(ClosedLoop, ReversingAlongTheSCurveThroughItsCurvatureChanges) {
+  // Issue 15's reversing trial: deploy/scenarios/s_curve_reverse's path (line, left arc
+  // rho +1.25, right arc -1.25, line) driven from its end toward its start at the full
+  // reverse stick (-0.15 m/s) and at -0.3 m/s. s decreases, so the law meets rho 0, then
+  // -1.25, +1.25, 0 (signs along increasing s, the vehicle's heading). From all 63 starts
+  // 0.3 m before the end: every one settles and stays settled through both curvature
+  // changes, and V0 never rises on clean cycles. It rises only on the cycle whose step
+  // carries the reference over a joint, where the law held the old curvature for that
+  // step (zero-order hold); the same happens forward (checked below).
+  const geometry::Path s_curve({0.5, 0.6, 0.0},
+                               {{1.0, 0.0}, {0.4 * kPi, 1.25}, {0.4 * kPi, -1.25}, {1.0, 0.0}});
+  const ControlParams p;
+  for (double V : {-0.15, -0.3}) {
+    // Stop 0.4 m before the start.
+    const double duration_s = (s_curve.length() - 0.3 - 0.4) / std::abs(V);
+    const Summary s = sweep(s_curve, s_curve.length() - 0.3, V, duration_s, p);
+    EXPECT_EQ(s.settled, 63) << "V " << V;
+    // The first joint (s = 3.51) is 0.7 m from the start, 4.7 s at 0.15 m/s, 2.3 s at 0.3.
+    EXPECT_LT(s.worst_settle_s, 0.7 / std::abs(V) + 8.0) << "V " << V;
+    EXPECT_LE(s.worst_clean_rise, kV0Rounding) << "V " << V;
+    EXPECT_LT(s.worst_joint_rise, kV0JointRise) << "V " << V;
+  }
+  const Summary fw = sweep(s_curve, 0.3, 0.3, (s_curve.length() - 0.7) / 0.3, p);
+  EXPECT_EQ(fw.settled, 63);
+  EXPECT_LE(fw.worst_clean_rise, kV0Rounding);
+  EXPECT_LT(fw.worst_joint_rise, kV0JointRise);
 }
 
 TEST(ClosedLoop, VariableStepOfTheEventDrivenNodeSettlesAsTheFixedStep) {

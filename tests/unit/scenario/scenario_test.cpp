@@ -225,6 +225,70 @@ TEST(Scenario, TestScenariosLoad) {
   EXPECT_DOUBLE_EQ(sc.tags[2].curvature_after_1_m, 0.0);
 }
 
+TEST(Scenario, ReversingScenariosStartAtTheEndAndTheirGoalIsTheStart) {
+  // Issue 15: direction reverse. The deploy files are the forward paths, tags and targets.
+  for (const char* pair : {"s_curve", "u_path"}) {
+    const Scenario fw = load_scenario(kDeploy + pair + ".yaml");
+    const Scenario rv = load_scenario(kDeploy + pair + "_reverse.yaml");
+    EXPECT_FALSE(fw.reverse);
+    EXPECT_TRUE(rv.reverse) << pair;
+    EXPECT_EQ(rv.travel_sign(), -1.0);
+    EXPECT_NEAR(rv.path.length(), fw.path.length(), 1e-12) << pair;
+    ASSERT_EQ(rv.tags.size(), fw.tags.size());
+    EXPECT_EQ(rv.targets.size(), fw.targets.size());
+    EXPECT_EQ(rv.gaps.size(), fw.gaps.size());
+    const geometry::Pose2 end = rv.path.pose_at(rv.path.length());
+    EXPECT_NEAR(rv.vehicle_start.x, end.x, 1e-3) << pair;
+    EXPECT_NEAR(rv.vehicle_start.y, end.y, 1e-3) << pair;
+    EXPECT_NEAR(geometry::wrap_pi(rv.vehicle_start.theta - end.theta), 0.0, 1e-9) << pair;
+    EXPECT_DOUBLE_EQ(rv.goal_s_m, 0.1);
+    // Each tag's curvature in the direction of travel is the segment's before it.
+    for (std::size_t i = 0; i < rv.tags.size(); ++i) {
+      EXPECT_DOUBLE_EQ(rv.travel_curvature(rv.tags[i]), rv.tags[i].curvature_before_1_m);
+      EXPECT_DOUBLE_EQ(fw.travel_curvature(fw.tags[i]), fw.tags[i].curvature_after_1_m);
+    }
+  }
+  const Scenario sc = load_scenario(kDeploy + "s_curve_reverse.yaml");
+  EXPECT_DOUBLE_EQ(sc.tags[0].curvature_before_1_m, 0.0);  // the first line
+  EXPECT_DOUBLE_EQ(sc.tags[1].curvature_before_1_m, 1.25);
+  EXPECT_DOUBLE_EQ(sc.tags[2].curvature_before_1_m, -1.25);
+
+  // Defaults without vehicle_start and goal_s_m: the path's end, and s = 0.
+  const Scenario d = parse(kMinimal + "direction: reverse\n");
+  EXPECT_TRUE(d.reverse);
+  EXPECT_NEAR(d.vehicle_start.x, 4.5, 1e-12);
+  EXPECT_EQ(d.goal_s_m, 0.0);
+  EXPECT_EQ(parse_error(kMinimal + "direction: sideways\n").key(), "direction");
+
+  // The goal needs s at or below goal_s_m (and the vehicle near the goal point).
+  TruthTracker tr;
+  const geometry::Pose2 start = sc.vehicle_start;
+  const auto at_start = tr.update(sc, start);
+  ASSERT_TRUE(at_start.has_value());
+  EXPECT_FALSE(tr.at_goal(sc, *at_start, start));
+  std::optional<Truth> t;
+  bool goal = false;
+  double prev = at_start->s_m;
+  for (double s = sc.path.length(); s >= 0.0 && !goal; s -= 0.005) {
+    const geometry::Pose2 q = sc.path.pose_at(s);
+    t = tr.update(sc, q);
+    ASSERT_TRUE(t.has_value()) << s;
+    EXPECT_LE(t->s_m, prev + 1e-9);
+    prev = t->s_m;
+    goal = tr.at_goal(sc, *t, q);
+    if (goal) {
+      EXPECT_NEAR(t->s_m, 0.1, 0.006);
+    }
+  }
+  EXPECT_TRUE(goal);
+  // The forward file's goal is not reached at the start of a reversing trial's path.
+  const Scenario fw = load_scenario(kDeploy + "s_curve.yaml");
+  TruthTracker tf;
+  const auto near_start = tf.update(fw, fw.path.pose_at(0.05));
+  ASSERT_TRUE(near_start.has_value());
+  EXPECT_FALSE(tf.at_goal(fw, *near_start, fw.path.pose_at(0.05)));
+}
+
 TEST(Scenario, TruthOnKnownPoses) {
   const Scenario sc = load_scenario(kDeploy + "u_path.yaml");
   // First straight (y = 0.55, heading -x): the vehicle's left is -y. A vehicle 0.1 m below

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 
 #include "services/haptic_console/core/population.hpp"
@@ -20,6 +21,39 @@ scenario::Scenario load(const std::string& name) {
   return scenario::load_scenario(scenario::find_scenario(name));
 }
 constexpr double kDeg = geometry::kPi / 180.0;
+
+using PairMetrics = std::map<int, std::map<TrialMode, TrialMetrics>>;
+// The crossover of 3 participants of a seed (vision in the loop on `renderer`); every
+// outcome is handed to `each` as it comes.
+PairMetrics crossover_of_three(const LockstepConfig& cfg, const scenario::Scenario& sc,
+                               const vehicle_io::SurfaceRenderer& renderer, std::uint64_t seed,
+                               const std::function<void(const TrialOutcome&)>& each = {}) {
+  const auto schedule = crossover_schedule(3, seed);
+  const auto population = haptic_console::draw_population({}, seed, 3, cfg.operator_base);
+  PairMetrics m;
+  for (const ScheduledTrial& t : schedule) {
+    const TrialOutcome r =
+        run_lockstep_trial(cfg, sc, t, population[static_cast<std::size_t>(t.participant - 1)], &renderer);
+    m[t.participant][t.mode] = r.metrics;
+    if (each) each(r);
+  }
+  return m;
+}
+
+// Both trials complete, CC below half of MC's RMSE e2 and 60 % of its RMSE e3, CC e2 below
+// 12 mm, the assistance acting most of the CC trial; prints the pair.
+void expect_cc_beats_mc(const std::string& label, const TrialMetrics& mc, const TrialMetrics& cc) {
+  std::printf(
+      "%s: e2 MC %.4f CC %.4f m (ratio %.2f), e3 MC %.4f CC %.4f rad (ratio %.2f), time MC %.1f CC %.1f s\n",
+      label.c_str(), mc.rmse_e2_m, cc.rmse_e2_m, cc.rmse_e2_m / mc.rmse_e2_m, mc.rmse_e3_rad, cc.rmse_e3_rad,
+      cc.rmse_e3_rad / mc.rmse_e3_rad, mc.time_s, cc.time_s);
+  EXPECT_TRUE(mc.completed);
+  EXPECT_TRUE(cc.completed);
+  EXPECT_LT(cc.rmse_e2_m, 0.5 * mc.rmse_e2_m);
+  EXPECT_LT(cc.rmse_e3_rad, 0.6 * mc.rmse_e3_rad);
+  EXPECT_LT(cc.rmse_e2_m, 0.012);
+  EXPECT_GT(cc.assist_active_fraction, 0.5);
+}
 }  // namespace
 
 TEST(Lockstep, IdealSensorTrialReachesTheGoalInBothModes) {
@@ -163,36 +197,66 @@ TEST(Lockstep, CooperativeControlFollowsThePathBetterThanManual) {
   cfg.time_limit_s = 90.0;
   const vehicle_io::SurfaceRenderer renderer(sc, cfg.camera.model, cfg.render);
   for (std::uint64_t seed : {1u, 2u}) {
-    const auto schedule = crossover_schedule(3, seed);
-    const auto population = haptic_console::draw_population({}, seed, 3, cfg.operator_base);
-    std::map<int, std::map<TrialMode, TrialMetrics>> m;
-    for (const ScheduledTrial& t : schedule) {
-      const TrialOutcome r =
-          run_lockstep_trial(cfg, sc, t, population[static_cast<std::size_t>(t.participant - 1)], &renderer);
-      m[t.participant][t.mode] = r.metrics;
-    }
+    const PairMetrics m = crossover_of_three(cfg, sc, renderer, seed);
     for (const auto& [p, mm] : m) {
       const TrialMetrics& mc = mm.at(TrialMode::kMc);
       const TrialMetrics& cc = mm.at(TrialMode::kCc);
-      std::printf(
-          "headline s_curve seed %lu p%d: e2 MC %.4f CC %.4f m (ratio %.2f), e3 MC %.4f CC %.4f rad (ratio "
-          "%.2f), "
-          "time MC %.1f CC %.1f s\n",
-          static_cast<unsigned long>(seed), p, mc.rmse_e2_m, cc.rmse_e2_m, cc.rmse_e2_m / mc.rmse_e2_m,
-          mc.rmse_e3_rad, cc.rmse_e3_rad, cc.rmse_e3_rad / mc.rmse_e3_rad, mc.time_s, cc.time_s);
       SCOPED_TRACE("seed " + std::to_string(seed) + " participant " + std::to_string(p));
-      EXPECT_TRUE(mc.completed);
-      EXPECT_TRUE(cc.completed);
       // Measured over these 6 participant pairs (this commit): CC/MC ratio of RMSE e2
       // 0.13-0.21, of RMSE e3 0.22-0.41; CC e2 0.0047-0.0082 m, CC e3 0.041-0.061 rad;
       // MC e2 0.031-0.046 m. The stated margin: CC at most half of MC in e2 and at most
       // 60 % of MC in e3, for every pair; CC within 1.5x of its measured worst.
-      EXPECT_LT(cc.rmse_e2_m, 0.5 * mc.rmse_e2_m);
-      EXPECT_LT(cc.rmse_e3_rad, 0.6 * mc.rmse_e3_rad);
-      EXPECT_LT(cc.rmse_e2_m, 0.012);
+      expect_cc_beats_mc("headline s_curve seed " + std::to_string(seed) + " p" + std::to_string(p), mc, cc);
       EXPECT_LT(cc.rmse_e3_rad, 0.09);
-      EXPECT_GT(cc.assist_active_fraction, 0.5);
       EXPECT_EQ(mc.assist_active_fraction, 0.0);
     }
+  }
+}
+
+TEST(Lockstep, ReversingTrialCompletesAndCooperativeControlBeatsManual) {
+  // Issue 15, V < 0: s_curve driven backwards from its end to its start, vision in the
+  // loop (tags passed in reverse give the curvature of the segment before them), the
+  // simulated operator pulling the stick back and steering by what it sees behind.
+  const auto sc = load("s_curve_reverse");
+  ASSERT_TRUE(sc.reverse);
+  LockstepConfig cfg;
+  cfg.time_limit_s = 120.0;
+  const vehicle_io::SurfaceRenderer renderer(sc, cfg.camera.model, cfg.render);
+  const PairMetrics m = crossover_of_three(cfg, sc, renderer, 1, [&](const TrialOutcome& r) {
+    const ScheduledTrial& t = r.trial;
+    SCOPED_TRACE(std::string(to_string(t.mode)) + " participant " + std::to_string(t.participant));
+    // Driven backwards all the way: V < 0 once under way, s from the end down to the goal.
+    ASSERT_FALSE(r.series.empty());
+    int forward_rows = 0;
+    double s_first = std::nan(""), s_last = std::nan("");
+    for (const SeriesRow& row : r.series) {
+      if (row.t_s > 2.0 && row.speed_m_s > 0.0) ++forward_rows;
+      if (std::isfinite(row.s_m)) {
+        if (!std::isfinite(s_first)) s_first = row.s_m;
+        s_last = row.s_m;
+      }
+    }
+    EXPECT_EQ(forward_rows, 0);
+    EXPECT_GT(s_first, sc.path.length() - 0.1);
+    EXPECT_LT(s_last, sc.goal_s_m + 0.05);
+    // Vision applied a tag's travel-direction curvature on the arcs.
+    int arc_frames = 0, arc_right = 0;
+    for (const FrameRecord& f : r.frame_log) {
+      if (!f.valid || !(f.truth_s_m > 1.1 && f.truth_s_m < 3.4)) continue;
+      ++arc_frames;
+      arc_right += std::abs(f.rho_1_m - sc.path.curvature_at(f.truth_s_m)) < 1e-9 ? 1 : 0;
+    }
+    if (arc_frames > 0)
+      std::printf("reverse %s p%d: %d of %d arc frames carry the arc's curvature\n", to_string(t.mode),
+                  t.participant, arc_right, arc_frames);
+    EXPECT_GT(arc_right, arc_frames * 9 / 10);
+  });
+  for (const auto& [p, mm] : m) {
+    SCOPED_TRACE("participant " + std::to_string(p));
+    // Measured (this commit, seed 1): CC/MC of RMSE e2 0.08-0.17, of RMSE e3 0.17-0.27;
+    // CC e2 2.8-5.1 mm, e3 0.026-0.044 rad; MC e2 0.030-0.042 m; 29.7-30.2 s per trial.
+    // The stated margin is the forward study's: CC at most half of MC in e2, 60 % in e3.
+    expect_cc_beats_mc("reverse s_curve seed 1 p" + std::to_string(p), mm.at(TrialMode::kMc),
+                       mm.at(TrialMode::kCc));
   }
 }
