@@ -52,7 +52,10 @@ std::optional<OperatorWorld> operator_world(const cohelm_mission_PathMap& m, std
     const cohelm_mission_Target& t = m.targets._buffer[i];
     targets.push_back({{t.x_m, t.y_m}, t.radius_m, t.slits});
   }
-  return operator_world({m.start_x_m, m.start_y_m, m.start_theta_rad}, segments, gaps, targets, why);
+  std::optional<OperatorWorld> w =
+      operator_world({m.start_x_m, m.start_y_m, m.start_theta_rad}, segments, gaps, targets, why);
+  if (w) w->reverse = m.reverse;
+  return w;
 }
 
 // ---------------------------------------------------------------- the loop
@@ -466,8 +469,9 @@ class ConsoleNode {
     std::string why;
     std::optional<OperatorWorld> w = operator_world(m, &why);
     if (!w) return drop(Fault::kMap, why, now_s);
-    ctx_.log().info("{} '{}': {:.2f} m of path, {} gaps, {} targets", cfg_.topics.mission_path,
-                    text_of(m.name), w->path.length(), w->gaps.size(), w->targets.size());
+    ctx_.log().info("{} '{}': {:.2f} m of path, {} gaps, {} targets{}", cfg_.topics.mission_path,
+                    text_of(m.name), w->path.length(), w->gaps.size(), w->targets.size(),
+                    w->reverse ? ", driven in reverse" : "");
     world_ = std::move(w);
     build_participant();
   }

@@ -71,7 +71,8 @@ nlohmann::ordered_json scenario_json(const scenario::Scenario& sc) {
                     {"x_m", t.center.x},
                     {"y_m", t.center.y},
                     {"size_m", t.size_m},
-                    {"curvature_after_1_m", t.curvature_after_1_m}});
+                    {"curvature_after_1_m", t.curvature_after_1_m},
+                    {"curvature_before_1_m", t.curvature_before_1_m}});
   j["tags"] = tags;
   nlohmann::ordered_json targets = nlohmann::ordered_json::array();
   for (const auto& t : sc.targets)
@@ -85,6 +86,7 @@ nlohmann::ordered_json scenario_json(const scenario::Scenario& sc) {
   const auto g = sc.path.pose_at(sc.goal_s_m);
   j["goal"] = {g.x, g.y};
   j["goal_s_m"] = sc.goal_s_m;
+  j["direction"] = sc.reverse ? "reverse" : "forward";
   return j;
 }
 

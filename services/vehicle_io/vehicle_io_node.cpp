@@ -183,6 +183,7 @@ class Node {
     m.start_theta_rad = sc_.path_start.theta;
     m.tape_width_m = sc_.tape_width_m;
     m.goal_s_m = sc_.goal_s_m;
+    m.reverse = sc_.reverse;
     std::vector<cohelm_mission_Segment> segs;
     for (const geometry::SegmentSpec& s : sc_.segments) segs.push_back({s.length_m, s.curvature_1_m});
     std::vector<cohelm_mission_Gap> gaps;
@@ -196,7 +197,7 @@ class Node {
     }
     std::vector<cohelm_mission_Tag> tags;
     for (const scenario::Tag& t : sc_.tags)
-      tags.push_back({t.id, t.s_m, t.center.x, t.center.y, t.yaw_rad, t.size_m, t.curvature_after_1_m});
+      tags.push_back({t.id, t.s_m, t.center.x, t.center.y, t.yaw_rad, t.size_m, sc_.travel_curvature(t)});
     std::vector<cohelm_mission_Target> targets;
     for (const scenario::Target& t : sc_.targets)
       targets.push_back({t.id, t.center.x, t.center.y, t.radius_m, t.slits});

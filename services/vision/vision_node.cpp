@@ -197,7 +197,7 @@ struct Window {
 };
 
 bool same_table(const TagTable& a, const TagTable& b) {
-  return a.tags.size() == b.tags.size() &&
+  return a.reverse == b.reverse && a.tags.size() == b.tags.size() &&
          std::equal(a.tags.begin(), a.tags.end(), b.tags.begin(), [](const TagInfo& x, const TagInfo& y) {
            return x.id == y.id && x.curvature_after_1_m == y.curvature_after_1_m;
          });
@@ -354,6 +354,7 @@ class VisionNode {
       return;
     }
     TagTable table;
+    table.reverse = m.reverse;
     for (std::uint32_t i = 0; i < m.tags._length; ++i)
       table.tags.push_back({m.tags._buffer[i].id, m.tags._buffer[i].curvature_1_m});
     const std::string name = text_of(m.name);

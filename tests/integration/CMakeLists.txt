@@ -3,6 +3,6 @@ cohelm_warnings(cohelm_test_harness)
 target_include_directories(cohelm_test_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cohelm_test_harness PUBLIC Threads::Threads)
 
-foreach(area foundation control vehicle_io vision camera_source haptic_console trial up security recorder containers conditions)
+foreach(area foundation control vehicle_io vision camera_source haptic_console trial reverse up security recorder containers conditions)
   add_subdirectory(${area})
 endforeach()

@@ -173,3 +173,20 @@
   targets: unit_render
   tests: "^unit_render$"
   gtest_filter: "Render.TapeEdgesAtHandComputedPixels"
+
+# --- reversing (issue 15): the direction of travel dropped in the tracker and in vision
+- id: tracker-reverse-ignored
+  what: the reference tracker re-acquires ahead of a reversing vehicle (forward rule always)
+  file: common/geometry/path.cpp
+  original: "const bool up = travel == Travel::kIncreasing;"
+  replacement: "const bool up = static_cast<int>(travel) >= 0;"
+  targets: unit_geometry
+  tests: "^unit_geometry$"
+- id: vision-reverse-passing-forward
+  what: vision passes tags along the forward axis in a reversing trial
+  file: services/vision/core/vision_pipeline.cpp
+  original: "const double travel = table.reverse ? -1.0 : 1.0;"
+  replacement: "const double travel = 1.0;"
+  targets: unit_trial
+  tests: "^unit_trial$"
+  gtest_filter: "Lockstep.ReversingTrialCompletesAndCooperativeControlBeatsManual"
