@@ -29,6 +29,11 @@ SCENARIO = "s_curve"
 #   lockstep MC e2 0.04284 m, e3 0.1436 rad; CC e2 0.00682 m, e3 0.0482 rad; MC 5 runs, CC
 #   only 1 run of the final law, machine shared with 4 other builds, load ~14):
 #     MC e2 1.097-1.113, MC e3 1.045-1.086, CC e2 1.130, CC e3 1.002
+#   two more runs with issue 15's failsafe change (zero thrust in failsafe without velocity
+#   sensor; the forward law and defaults unchanged, lockstep identical), load 9-11 with a
+#   build of this branch running beside the first:
+#     MC e2 1.099, 1.106; MC e3 1.074, 1.092; CC e2 1.238, 1.096; CC e3 (not reached), 0.949
+#   (the CC band had been set from one run; these widen it)
 # Live MC is now about 10 % worse than lockstep (was 4 %). Likely cause (not isolated):
 # without velocity sensor the vehicle's unmeasured drift (accelerometer bias and noise
 # through the estimate) differs with the simulator's step (rates.step_hz live, 1 ms in
@@ -37,9 +42,9 @@ SCENARIO = "s_curve"
 # at most 1.
 MEASURED_RATIO = {
     ("MC", "rmse_e2_m"): (1.097, 1.113),
-    ("MC", "rmse_e3_rad"): (1.045, 1.086),
-    ("CC", "rmse_e2_m"): (1.130, 1.130),
-    ("CC", "rmse_e3_rad"): (1.002, 1.002),
+    ("MC", "rmse_e3_rad"): (1.045, 1.092),
+    ("CC", "rmse_e2_m"): (1.096, 1.238),
+    ("CC", "rmse_e3_rad"): (0.949, 1.002),
 }
 
 
