@@ -33,7 +33,8 @@ SCENARIO = "s_curve"
 #   sensor; the forward law and defaults unchanged, lockstep identical), load 9-11 with a
 #   build of this branch running beside the first:
 #     MC e2 1.099, 1.106; MC e3 1.074, 1.092; CC e2 1.238, 1.096; CC e3 (not reached), 0.949
-#   (the CC band had been set from one run; these widen it)
+#   (the CC band had been set from one run; these widen it); a third run with these bands:
+#     MC e2 1.098, MC e3 1.081, CC e2 1.112, CC e3 0.978 (passed)
 # Live MC is now about 10 % worse than lockstep (was 4 %). Likely cause (not isolated):
 # without velocity sensor the vehicle's unmeasured drift (accelerometer bias and noise
 # through the estimate) differs with the simulator's step (rates.step_hz live, 1 ms in
