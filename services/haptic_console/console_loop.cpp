@@ -28,7 +28,10 @@ std::optional<OperatorWorld> operator_world(const cohelm_mission_PathMap& m, std
     const cohelm_mission_Target& t = m.targets._buffer[i];
     targets.push_back({{t.x_m, t.y_m}, t.radius_m, t.slits});
   }
-  return operator_world({m.start_x_m, m.start_y_m, m.start_theta_rad}, segments, gaps, targets, why);
+  std::optional<OperatorWorld> w =
+      operator_world({m.start_x_m, m.start_y_m, m.start_theta_rad}, segments, gaps, targets, why);
+  if (w) w->reverse = m.reverse;
+  return w;
 }
 
 // ---------------------------------------------------------------- the loop

@@ -23,8 +23,8 @@ TrialFollower::TrialFollower(const Config& cfg, SimDevice* sim, spdlog::logger& 
 bool TrialFollower::on_map(const cohelm_mission_PathMap& m, std::string* why) {
   std::optional<OperatorWorld> w = operator_world(m, why);
   if (!w) return false;
-  log_.info("{} '{}': {:.2f} m of path, {} gaps, {} targets", cfg_.topics.mission_path, text_of(m.name),
-            w->path.length(), w->gaps.size(), w->targets.size());
+  log_.info("{} '{}': {:.2f} m of path, {} gaps, {} targets{}", cfg_.topics.mission_path, text_of(m.name),
+            w->path.length(), w->gaps.size(), w->targets.size(), w->reverse ? ", driven in reverse" : "");
   world_ = std::move(w);
   build_participant();
   return true;
