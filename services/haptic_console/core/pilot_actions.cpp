@@ -98,8 +98,12 @@ std::optional<std::vector<ScriptedPress>> parse_button_script(std::string_view t
     while (n0 <= names.size()) {
       const std::size_t n1 = std::min(names.find('+', n0), names.size());
       const std::optional<PadButton> b = pad_button_from_name(names.substr(n0, n1 - n0));
-      if (!b)
-        return fail(entry, "'" + names.substr(n0, n1 - n0) + "' is not a button name (core/buttons.hpp)");
+      if (!b) {
+        // Built with append: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
+        std::string rule(1, '\'');
+        rule.append(names, n0, n1 - n0).append("' is not a button name (core/buttons.hpp)");
+        return fail(entry, rule);
+      }
       p.buttons |= 1u << static_cast<unsigned>(*b);
       n0 = n1 + 1;
     }
