@@ -149,11 +149,16 @@ TEST(TopicTool, TypedSampleEchoesAsLiteralJson) {
   op.mode_request = cohelm_input_MODE_REQUEST_MC;
   op.device_ok = false;
   op.hand_force_n = 2.75;
+  op.arm_request = cohelm_input_ARM_REQUEST_ARM;  // the pad's fields (issue 20)
+  op.arm_request_count = 3;
+  op.marker_count = 2;
+  op.speed_gain = 0.5;
   const auto in = echo_of(std::string(dds::topics::kOperatorInput), op, dds::Profile::Command);
   EXPECT_EQ(in, nlohmann::ordered_json::parse(
                     R"({"stamp_ns": 987654321, "seq": 7, "stick_x": 0.5, "phi_y_rad": -0.0625,
                         "speed_m_s": 0.1875, "assist_off": true, "mode_request": "MODE_REQUEST_MC",
-                        "device_ok": false, "hand_force_n": 2.75})"))
+                        "device_ok": false, "hand_force_n": 2.75, "arm_request": "ARM_REQUEST_ARM",
+                        "arm_request_count": 3, "marker_count": 2, "speed_gain": 0.5})"))
       << in.dump();
 }
 
