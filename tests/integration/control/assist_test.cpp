@@ -46,7 +46,8 @@ void engage(ControlBus& bus, const PathMsg& path, double speed_m_s) {
 TEST(ControlAssist, InvalidThenStalePathTurnsTheAssistanceOffWithItsReason) {
   // issue 15: the water current compensation is held through a stale path for
   // law.drift_hold_s (10 s by default); 1 s here, so that its end is seen too.
-  auto control = start_control({"control.default_mode=cc", "law.drift_hold_s=1"});
+  auto control =
+      start_control({"control.default_mode=cc", "law.current_gain_1_s2=0.3", "law.drift_hold_s=1"});
   ControlBus bus;
   bus.feed_vehicle(true);
   bus.feed_operator(operator_input(0.2, 0.0));

@@ -26,26 +26,24 @@ SCENARIO = "s_curve"
 #   with event-driven control (issue 13; 5 runs: one fresh-clone CI run, 4 demos, idle machine):
 #     MC e2 1.037-1.046, MC e3 1.088-1.128, CC e2 1.038-1.090, CC e3 0.991-1.040
 #   with issue 15's defaults (no velocity sensor on the vehicle, lateral drift estimate in the
-#   law; lockstep MC e2 0.04284 m, e3 0.1436 rad; CC e2 0.00682 m, e3 0.0482 rad), 14 runs (5 idle,
-#   8 at load 12-13, one CI run; the first band of this law came from a single CC run, which a CI
-#   run then missed at CC e3 0.942):
-#     MC e2 1.094-1.111, MC e3 1.077-1.097, CC e2 1.063-1.129, CC e3 0.911-0.998
-#   (one more run at load 11 while a build ran beside it: CC e2 1.238)
-#   with issue 15's world-frame current estimate (lockstep MC e2 0.04284 m, e3 0.1436 rad,
-#   unchanged; CC e2 0.00838 m, e3 0.0449 rad), 9 runs of tools/demo.sh --scenario s_curve:
-#   6 on the idle machine (load 0.6-1.7), 3 beside three busy loops (load 3.7-5.3):
-#     MC e2 1.090-1.108, MC e3 1.071-1.087, CC e2 1.100-1.207, CC e3 0.995-1.075
+#   law; lockstep MC e2 0.04284 m, e3 0.1436 rad; CC e2 0.00682 m, e3 0.0482 rad), 17 runs:
+#   5 idle, 8 at load 12-13, one fresh-clone CI run (the first band of this law came from a
+#   single CC run, which that CI run missed at CC e3 0.942), and 3 of issue 15's reversing
+#   branch at load 9-11, one with a build beside it (CC e2 1.238, CC e3 not reached):
+#     MC e2 1.094-1.111, MC e3 1.074-1.097, CC e2 1.063-1.238, CC e3 0.911-0.998
+#   (the world-frame current estimate, now off by default, gave in 9 runs CC e2 1.100-1.207,
+#   CC e3 0.995-1.075 against its own lockstep CC e2 0.00838 m, e3 0.0449 rad)
 # Live MC is about 10 % worse than lockstep (was 4 % with the ideal sensor). Likely cause
 # (not isolated): without velocity sensor the vehicle's unmeasured drift (accelerometer bias
 # and noise through the estimate) differs with the simulator's step (rates.step_hz live, 1 ms
-# in lockstep) and the live timing; CC e2 spreads most (the current estimate learns from that
-# drift). The band accepted: the measured range (the last set) widened on each side by its own
-# width (at least 0.05), the lower end at most 1.
+# in lockstep) and the live timing; CC e2 spreads most, most under load. The band accepted:
+# the measured range (the last set) widened on each side by its own width (at least 0.05),
+# the lower end at most 1.
 MEASURED_RATIO = {
-    ("MC", "rmse_e2_m"): (1.090, 1.108),
-    ("MC", "rmse_e3_rad"): (1.071, 1.087),
-    ("CC", "rmse_e2_m"): (1.100, 1.207),
-    ("CC", "rmse_e3_rad"): (0.995, 1.075),
+    ("MC", "rmse_e2_m"): (1.094, 1.111),
+    ("MC", "rmse_e3_rad"): (1.074, 1.097),
+    ("CC", "rmse_e2_m"): (1.063, 1.238),
+    ("CC", "rmse_e3_rad"): (0.911, 0.998),
 }
 
 
@@ -57,8 +55,8 @@ def ratio_band(lo, hi):
 # The headline on the live path: CC below MC by the margin the lockstep test states
 # (tests/unit/trial/lockstep_test.cpp); live measured CC/MC 0.167-0.177 in e2 and
 # 0.366-0.429 in e3 (the 8 runs above), 0.156-0.164 and 0.368-0.391 with event-driven control,
-# 0.153-0.164 and 0.282-0.309 with issue 15's defaults (the 14 runs above), 0.195-0.213 and
-# 0.288-0.312 with the world-frame current estimate (the 9 runs above).
+# 0.153-0.164 and 0.282-0.309 with issue 15's defaults (14 of the runs above), 0.195-0.213 and
+# 0.288-0.312 with the world-frame current estimate on.
 CC_OVER_MC_MAX = {"rmse_e2_m": 0.5, "rmse_e3_rad": 0.6}
 
 

@@ -391,7 +391,9 @@ TEST(ClosedLoop, DriftEstimateRemovesTheOffsetOfACrossCurrent) {
   ControlParams off;
   off.drift_gain_1_s2 = 0.0;
   off.current_gain_1_s2 = 0.0;
-  const ControlParams on;
+  ControlParams on;
+  on.current_gain_1_s2 = 0.3;  // the world-frame estimate on (off by default)
+  on.drift_hold_s = 10.0;
   const geometry::Path l = line();
   const geometry::Vec2 w{-0.1 * std::sin(0.4), 0.1 * std::cos(0.4)};  // to the path's left
   const DriftRun a = simulate_current(l, 1.0, 0.2, w, 50.0, off);
@@ -435,7 +437,9 @@ TEST(ClosedLoop, CurrentEstimateLearnedAcrossKeepsTheSpeedOverGroundHeadOn) {
   const geometry::Vec2 w{0.0, -0.1};  // to the right of the first leg = against the last
   ControlParams lateral_only;
   lateral_only.current_gain_1_s2 = 0.0;
-  const ControlParams on;
+  ControlParams on;
+  on.current_gain_1_s2 = 0.3;  // the world-frame estimate on (off by default)
+  on.drift_hold_s = 10.0;
   const double V = 0.15;
   const double s_leg2 = 4.0 + 0.5 * geometry::kPi * 0.7;
   const DriftRun a = simulate_current(l, 0.2, V, w, 60.0, lateral_only);

@@ -550,6 +550,7 @@ namespace {
 TEST(ControlCore, CurrentCompensationIsHeldThroughAGapThenFades) {
   ControlParams p;
   p.initial_mode = Mode::kCc;
+  p.current_gain_1_s2 = 0.3;  // the world-frame estimate on (off by default)
   p.drift_hold_s = 2.0;
   ControlCore core(p);
   std::int64_t t = 0;

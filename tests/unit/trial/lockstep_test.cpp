@@ -230,6 +230,8 @@ TEST(Lockstep, HeadOnCurrentWithoutVelocitySensorCcCompletesAndBeatsManual) {
   cfg.vision_in_loop = false;
   cfg.time_limit_s = 120.0;
   cfg.vehicle.velocity_sensor.kind = vehicle_io::sim::VelocitySensorKind::kNone;
+  cfg.control.current_gain_1_s2 = 0.3;  // the world-frame estimate, off by default
+  cfg.control.drift_hold_s = 10.0;
   const double h0 = sc.path.pose_at(0.0).theta;
   cfg.vehicle.current.mean_x_m_s = -0.1 * std::sin(h0);  // 0.1 m/s to the left of the start
   cfg.vehicle.current.mean_y_m_s = 0.1 * std::cos(h0);
