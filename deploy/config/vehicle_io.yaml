@@ -154,6 +154,10 @@ mavlink:
     y_vv_n_s2_m2: -21.66  # [-200, 0] N s^2/m^2; quadratic sway damping Y_v|v|
     max_surge_n: 113.14  # [1, 1000] N; surge force at full forward thrust (the sim's largest pure surge: 4 x 40 N x cos 45 deg)
     max_sway_n: 84.85  # [1, 1000] N; sway force at full lateral thrust (the sim's largest pure sway: 4 x 30 N x cos 45 deg)
+    surge_mass_kg: 17  # [0, 200] kg; m_u = m - X_u' (mass plus surge added mass): the surge acceleration m_u a_u and the turn's sway term m_u u r that holds the hull against the centripetal force (0: neither)
+    sway_mass_kg: 24.2  # [0, 200] kg; m_v = m - Y_v' (mass plus sway added mass): the sway acceleration m_v a_v and the turn's surge term -m_v v r (0: neither)
+    reference_time_s: 0.3  # [0, 10] s; time constant of the velocity reference the feed-forward makes the hull follow (its acceleration m a is asked too; 0: steady-state thrust only, the hull's own M/D lag)
+    coriolis_from_gyro: false  # true or false; the turn's Coriolis feed-forward at the gyro's yaw rate (false: at the commanded one)
   depth:
     gain_per_m: 1000  # [0, 5000] 1/m; z stick offset from 500 per m of depth error (ALT_HOLD climb demand)
     band_m: 0.02  # [0, 1] m; depth error below which z stays neutral (500)

@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -75,7 +76,12 @@ class MavlinkBackend::Sink final : public mav::FrameSink {
 };
 
 MavlinkBackend::MavlinkBackend(const MavlinkBackendParams& p, std::shared_ptr<spdlog::logger> log)
-    : p_(p), log_(std::move(log)), encoder_(p.gcs.self), session_(p.gcs), bursts_(p.log_quiet_s) {
+    : p_(p),
+      log_(std::move(log)),
+      encoder_(p.gcs.self),
+      session_(p.gcs),
+      bursts_(p.log_quiet_s),
+      reference_(p.feed_forward.reference_time_s) {
   if (p_.link != "udpin" && p_.link != "udpout")
     throw std::runtime_error("mavlink.link: " + p_.link + ": must be udpin or udpout");
   const sockaddr_in addr = make_addr(p_.host, p_.port);
@@ -108,13 +114,24 @@ MavlinkBackend::~MavlinkBackend() {
 
 void MavlinkBackend::apply(const Setpoint& sp, bool armed) {
   sp_ = sp;
+  const double now_s = mono_s();
+  const double dt_s = last_apply_s_ < 0.0 ? 0.0 : std::clamp(now_s - last_apply_s_, 0.0, 0.1);
+  last_apply_s_ = now_s;
+  // Disarmed or in failsafe the sticks are neutral; the next setpoint starts from rest.
+  if (!armed || sp.failsafe) reference_.reset();
+  const mav::VelocityReference::Out ref = reference_.update(sp.v_xi_m_s, sp.v_eta_m_s, dt_s);
   mav::StickInput in;
-  in.v_xi_m_s = sp.v_xi_m_s;
-  in.v_eta_m_s = sp.v_eta_m_s;
+  in.v_xi_m_s = std::isfinite(sp.v_xi_m_s) ? ref.u_m_s : sp.v_xi_m_s;
+  in.v_eta_m_s = std::isfinite(sp.v_eta_m_s) ? ref.v_m_s : sp.v_eta_m_s;
+  in.a_xi_m_s2 = ref.a_u_m_s2;
+  in.a_eta_m_s2 = ref.a_v_m_s2;
   in.omega_rad_s = sp.omega_rad_s;
   in.depth_target_m = sp.depth_m;
   in.depth_m = m_.depth_m;
   in.depth_known = session_.vehicle().pressure_s >= 0.0 && !m_.telemetry_stale;
+  in.yaw_rate_rad_s = m_.yaw_rate_rad_s;
+  in.yaw_rate_known =
+      p_.feed_forward.coriolis_from_gyro && session_.vehicle().attitude_s >= 0.0 && !m_.telemetry_stale;
   // Disarmed (our wish): neutral sticks, still sent (ArduSub ignores them while disarmed).
   // Failsafe: neutral sticks too, and the arming wish unchanged: never disarm for it.
   session_.set_sticks(armed && !sp.failsafe

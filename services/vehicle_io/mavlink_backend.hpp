@@ -82,6 +82,8 @@ class MavlinkBackend final : public Backend {
   std::vector<mavlink::Frame> frames_;
   runtime::BurstLimiter<int> bursts_;
   Setpoint sp_{};
+  mavlink::VelocityReference reference_;  // the setpoint the feed-forward makes the hull follow
+  double last_apply_s_{-1.0};
   Measurement m_{};
   std::uint64_t manual_sent_{0};
   std::uint64_t send_errors_{0};

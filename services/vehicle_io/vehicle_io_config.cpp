@@ -72,6 +72,17 @@ void describe_mavlink(config::Binder& b, Config& c) {
         "surge force at full forward thrust (the sim's largest pure surge: 4 x 40 N x cos 45 deg)");
   b.num("mavlink.vehicle.max_sway_n", f.max_sway_n, 1.0, 1000.0, "N",
         "sway force at full lateral thrust (the sim's largest pure sway: 4 x 30 N x cos 45 deg)");
+  b.num("mavlink.vehicle.surge_mass_kg", f.surge_mass_kg, 0.0, 200.0, "kg",
+        "m_u = m - X_u' (mass plus surge added mass): the surge acceleration m_u a_u and the turn's "
+        "sway term m_u u r that holds the hull against the centripetal force (0: neither)");
+  b.num("mavlink.vehicle.sway_mass_kg", f.sway_mass_kg, 0.0, 200.0, "kg",
+        "m_v = m - Y_v' (mass plus sway added mass): the sway acceleration m_v a_v and the turn's "
+        "surge term -m_v v r (0: neither)");
+  b.num("mavlink.vehicle.reference_time_s", f.reference_time_s, 0.0, 10.0, "s",
+        "time constant of the velocity reference the feed-forward makes the hull follow (its "
+        "acceleration m a is asked too; 0: steady-state thrust only, the hull's own M/D lag)");
+  b.flag("mavlink.vehicle.coriolis_from_gyro", f.coriolis_from_gyro,
+         "the turn's Coriolis feed-forward at the gyro's yaw rate (false: at the commanded one)");
   b.num("mavlink.depth.gain_per_m", f.depth_gain_per_m, 0.0, 5000.0, "1/m",
         "z stick offset from 500 per m of depth error (ALT_HOLD climb demand)");
   b.num("mavlink.depth.band_m", f.depth_band_m, 0.0, 1.0, "m",

@@ -125,9 +125,10 @@ TEST(StickMap, FeedForwardInvertsTheDampingAndFlipsToMavlinkAxes) {
   in.v_eta_m_s = 0.1;    // left
   in.omega_rad_s = 0.5;  // counter-clockwise
   const auto m = mav::sticks_for(in, ff, p, 1);
-  const double fx = (4.03 * 0.2 + 18.18 * 0.04) / ff.max_surge_n;
+  // Damping, and in the turn the Coriolis terms -m_v v r (surge) and +m_u u r (sway).
+  const double fx = (4.03 * 0.2 + 18.18 * 0.04 - 24.2 * 0.1 * 0.5) / ff.max_surge_n;
   EXPECT_NEAR(mav::thrust_fraction_from_stick(m.x, p), fx, 1.0 / 400.0);
-  const double fy = (6.22 * 0.1 + 21.66 * 0.01) / ff.max_sway_n;
+  const double fy = (6.22 * 0.1 + 21.66 * 0.01 + 17.0 * 0.2 * 0.5) / ff.max_sway_n;
   EXPECT_NEAR(mav::thrust_fraction_from_stick(m.y, p), -fy, 1.0 / 400.0);  // MAVLink y is right
   EXPECT_LT(m.y, 0);
   EXPECT_LT(m.r, 0);  // MAVLink r is clockwise

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <variant>
 #include <vector>
 
@@ -126,6 +127,102 @@ TEST(StandIn, BackendFeedForwardThroughTheStandInGivesTheCommandedVelocity) {
     // One stick step is 0.2 us -> 1/400 x 0.5 of 113 N; at 0.2 m/s that is ~3 % of speed.
     EXPECT_NEAR(s.v.body().nu.u_m_s, want, 0.04 * std::abs(want) + 0.004) << want;
   }
+}
+
+TEST(StandIn, BackendCoriolisFeedForwardHoldsTheSwayInATurn) {
+  // 0.2 m/s ahead while turning left at 0.25 rad/s (an R = 0.8 m arc, s_curve's bends):
+  // the centripetal force m_u u r pushes the hull outward (to the right, v < 0) unless the
+  // sway feed-forward asks for it, and the surge drops. Measured: sway -0.080 m/s and
+  // surge 0.137 m/s without, +0.009 and 0.194 with, from the gyro's rate or the commanded
+  // one alike (the rest is the sway stick's resolution: 1 us of pulse is 0.21 N, 0.03 m/s).
+  const auto sway_after = [](const mav::FeedForwardParams& ff, bool gyro) {
+    Sub s;
+    s.command(mav::kCmdComponentArmDisarm, 1);
+    mav::StickInput in;
+    in.v_xi_m_s = 0.2;
+    in.omega_rad_s = 0.25;
+    for (int i = 0; i < 1500; ++i) {  // 15 s at 100 Hz, the sticks from the latest gyro rate
+      in.yaw_rate_known = gyro;
+      in.yaw_rate_rad_s = s.v.body().nu.r_rad_s;
+      s.run(0.01, mav::sticks_for(in, ff, mav::ArduSubInputParams{}, 1));
+    }
+    return s.v.body().nu;
+  };
+  mav::FeedForwardParams off;
+  off.surge_mass_kg = 0.0;
+  off.sway_mass_kg = 0.0;
+  const auto without = sway_after(off, true);
+  const auto with = sway_after(mav::FeedForwardParams{}, true);
+  const auto commanded = sway_after(mav::FeedForwardParams{}, false);  // no gyro: omega
+  EXPECT_LT(without.v_m_s, -0.05);
+  EXPECT_LT(without.u_m_s, 0.16);
+  EXPECT_LT(std::abs(with.v_m_s), 0.15 * std::abs(without.v_m_s));
+  EXPECT_NEAR(with.u_m_s, 0.2, 0.01);
+  EXPECT_NEAR(with.r_rad_s, 0.25, 0.015);
+  EXPECT_LT(std::abs(commanded.v_m_s), 0.15 * std::abs(without.v_m_s));
+  // Turning right mirrors it: the feed-forward asks for sway to the other side.
+  mav::StickInput right;
+  right.v_xi_m_s = 0.2;
+  right.omega_rad_s = -0.25;
+  mav::StickInput left = right;
+  left.omega_rad_s = 0.25;
+  const mav::FeedForwardParams ff{};
+  EXPECT_EQ(mav::sticks_for(right, ff, mav::ArduSubInputParams{}, 1).y,
+            -mav::sticks_for(left, ff, mav::ArduSubInputParams{}, 1).y);
+  EXPECT_LT(mav::sticks_for(left, ff, mav::ArduSubInputParams{}, 1).y, 0);  // MAVLink y right: push left
+}
+
+TEST(VelocityReference, FirstOrderStepExactOverAnyDtAndPassThroughAtZero) {
+  mav::VelocityReference ref(0.3);
+  auto o = ref.update(0.2, -0.1, 0.3);
+  EXPECT_NEAR(o.u_m_s, 0.2 * (1.0 - std::exp(-1.0)), 1e-12);
+  EXPECT_NEAR(o.v_m_s, -0.1 * (1.0 - std::exp(-1.0)), 1e-12);
+  EXPECT_NEAR(o.a_u_m_s2, (0.2 - o.u_m_s) / 0.3, 1e-12);
+  EXPECT_NEAR(o.a_v_m_s2, (-0.1 - o.v_m_s) / 0.3, 1e-12);
+  mav::VelocityReference fine(0.3);
+  for (int i = 0; i < 30; ++i) o = fine.update(0.2, -0.1, 0.01);
+  EXPECT_NEAR(o.u_m_s, 0.2 * (1.0 - std::exp(-1.0)), 1e-12);  // the same after 30 small steps
+  // Bad input holds the state; reset goes back to rest.
+  const auto held = fine.update(std::nan(""), 0.0, 0.01);
+  EXPECT_EQ(held.u_m_s, o.u_m_s);
+  EXPECT_EQ(fine.update(0.2, -0.1, -1.0).v_m_s, o.v_m_s);
+  fine.reset();
+  EXPECT_EQ(fine.update(0.2, -0.1, 0.0).u_m_s, 0.0);
+  mav::VelocityReference none(0.0);
+  o = none.update(0.2, -0.1, 0.01);
+  EXPECT_EQ(o.u_m_s, 0.2);
+  EXPECT_EQ(o.a_v_m_s2, 0.0);
+}
+
+TEST(StandIn, ReferenceFeedForwardMakesTheHullFollowASwayStepInReferenceTime) {
+  // A 0.1 m/s sway step at 0.2 m/s ahead, the sticks recomputed at 100 Hz as the backend
+  // does. The steady-state thrust alone leaves the hull its own lag (M_v / D_v ~ 3.7 s
+  // in sway); with the reference's acceleration term it follows the 0.3 s reference.
+  const auto time_to_63 = [](double reference_time_s) {
+    Sub s;
+    s.command(mav::kCmdComponentArmDisarm, 1);
+    mav::FeedForwardParams ff;
+    ff.reference_time_s = reference_time_s;
+    mav::VelocityReference ref(ff.reference_time_s);
+    mav::StickInput in;
+    for (int i = 0; i < 1500; ++i) {  // 15 s: first 10 s ahead only, then the sway step
+      const double v_d = i < 1000 ? 0.0 : 0.1;
+      const auto r = ref.update(0.2, v_d, 0.01);
+      in.v_xi_m_s = r.u_m_s;
+      in.v_eta_m_s = r.v_m_s;
+      in.a_xi_m_s2 = r.a_u_m_s2;
+      in.a_eta_m_s2 = r.a_v_m_s2;
+      s.run(0.01, mav::sticks_for(in, ff, mav::ArduSubInputParams{}, 1));
+      if (i >= 1000 && s.v.body().nu.v_m_s >= 0.063) return (i - 1000 + 1) * 0.01;
+    }
+    return 99.0;
+  };
+  const double lagged = time_to_63(0.0);
+  const double followed = time_to_63(0.3);
+  std::printf("sway step to 63 %%: %.2f s steady-state thrust only, %.2f s with the reference\n", lagged,
+              followed);
+  EXPECT_GT(lagged, 1.5);
+  EXPECT_LT(followed, 0.6);
 }
 
 TEST(StandIn, ClimbDemandInAltHoldOnly) {
