@@ -13,11 +13,11 @@ law:
   alpha_1_m: 6  # (0, 50] 1/m; alpha of beta = sgn(V) atan(alpha e2): how steeply the translation turns toward the path
   beta_max_rad: 0.8  # (0, 1.5] rad; limit of |beta|
   drift_gain_1_s2: 0.3  # [0, 5] 1/s^2; k_d of the body-fixed lateral drift estimate d' = -k_d e2, commanded as v_eta -= d (0: off)
-  current_gain_1_s2: 0  # [0, 5] 1/s^2; k_w of the world-fixed water current estimate w' = (k_w/K2) R(theta) phi(e2, e3, rho), both components, commanded as v -= R(theta)^T w (0: off; both 0: the paper's law)
+  current_gain_1_s2: 0.3  # [0, 5] 1/s^2; k_w of the world-fixed water current estimate w' = (k_w/K2) R(theta) phi(e2, e3, rho), both components, commanded as v -= R(theta)^T w (0: off; both 0: the paper's law)
   drift_max_m_s: 0.2  # [0, 1] m/s; clamp of |d| and of |w|
   drift_min_speed_m_s: 0.05  # [0, 1] m/s; d and w adapt only while |V| is at least this (not observable when hovering)
   drift_along_gain: 0.25  # [0, 1] 1; kappa: weight of the e3 rho term in the along-track part of the current estimate (1: full gradient)
-  drift_hold_s: 0  # [0, 120] s; CC: the current compensation stays applied this long while the path is invalid or stale (a gap), then fades out
+  drift_hold_s: 10  # [0, 120] s; CC: the current compensation stays applied this long while the path is invalid or stale (a gap), then fades out
   curvature_feedforward: true  # true or false; add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)
   feedforward_fade_rad: 0.3  # [0.01, 0.7803981634] rad; the feedforward fades out over this last part of the e3 range of D; at most (pi/2 - e3_margin_rad)/2
   e3_margin_rad: 0.1  # [0.01, 1] rad; the law is evaluated with |e3| clamped to pi/2 - e3_margin_rad (domain D)

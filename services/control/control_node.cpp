@@ -360,6 +360,10 @@ class ControlNode {
     st.rho_1_m = s.rho_1_m;
     st.inputs_dropped = dropped_;
     st.cycle_max_ms = work_window_.recent();
+    st.current_x_m_s = s.current_m_s.x;
+    st.current_y_m_s = s.current_m_s.y;
+    st.drift_m_s = s.drift_m_s;
+    st.compensation_weight = s.compensation_weight;
 
     // Write all three even when one fails.
     bool ok = cmd_w_.write(cmd);

@@ -218,6 +218,9 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
   st.law_fallback = law.fallback;
   st.law_saturated = law.saturated;
   st.source = source_;
+  st.current_m_s = current_m_s_;
+  st.drift_m_s = drift_m_s_;
+  st.compensation_weight = wc;
 
   const GuidanceOut& gd = out.guidance;
   if (!all_finite(out) ||

@@ -105,10 +105,9 @@ struct ControlParams {
   double drift_gain_1_s2{0.3};
   /// k_w of the world-fixed water current estimate w' = (k_w / K2) R(theta) phi(e2, e3,
   /// rho) (both components), commanded as v -= R(theta)^T w; 0 = off. On a line d and w
-  /// add up: e2 sees k_d + k_w. Both 0: the paper's law. Default 0 (off: through the
-  /// MAVLink stand-in, a vehicle without velocity feedback, it made CC worse than MC; 0.3
-  /// is the value tuned for the head-on current in the sim), range [0, 5], 1/s^2.
-  double current_gain_1_s2{0.0};
+  /// add up: e2 sees k_d + k_w. Both 0: the paper's law. Default 0.3 (tuned for the
+  /// head-on current in the sim), range [0, 5], 1/s^2.
+  double current_gain_1_s2{0.3};
   /// |d| and |w| are clamped to this. Default 0.2, range [0, 1], m/s.
   double drift_max_m_s{0.2};
   /// d and w adapt only while |V| is at least this (it is not observable when hovering).
@@ -119,9 +118,9 @@ struct ControlParams {
   /// kinematics do not model). Default 0.25, range [0, 1], 1.
   double drift_along_gain{0.25};
   /// In CC, the compensation stays applied this long while the path is invalid or stale
-  /// (a gap: the water does not change with the tape), then fades out. Default 0 (off,
-  /// with current_gain_1_s2; 10 with it), range [0, 120], s.
-  double drift_hold_s{0.0};
+  /// (a gap: the water does not change with the tape), then fades out. Default 10,
+  /// range [0, 120], s.
+  double drift_hold_s{10.0};
 
   /// Mode after start. Default MC (the operator opts into the assistance).
   Mode initial_mode{Mode::kMc};

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <optional>
 
+#include "common/geometry/se2.hpp"
+
 namespace cohelm::control {
 
 /// cohelm::control::Mode.
@@ -111,6 +113,9 @@ struct StatusOut {
   bool law_fallback{false};   ///< errors were outside D and clamped into it
   bool law_saturated{false};  ///< |u| hit omega_max
   LawSource source{LawSource::kNone};
+  geometry::Vec2 current_m_s{};     ///< world-frame current estimate w_hat, m/s
+  double drift_m_s{0.0};            ///< body-fixed lateral drift estimate d_hat, m/s
+  double compensation_weight{0.0};  ///< weight w_c of the commanded compensation, 1
 };
 
 struct ControlOutputs {

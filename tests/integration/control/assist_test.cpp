@@ -46,8 +46,7 @@ void engage(ControlBus& bus, const PathMsg& path, double speed_m_s) {
 TEST(ControlAssist, InvalidThenStalePathTurnsTheAssistanceOffWithItsReason) {
   // issue 15: the water current compensation is held through a stale path for
   // law.drift_hold_s (10 s by default); 1 s here, so that its end is seen too.
-  auto control =
-      start_control({"control.default_mode=cc", "law.current_gain_1_s2=0.3", "law.drift_hold_s=1"});
+  auto control = start_control({"control.default_mode=cc", "law.drift_hold_s=1"});
   ControlBus bus;
   bus.feed_vehicle(true);
   bus.feed_operator(operator_input(0.2, 0.0));
@@ -107,6 +106,29 @@ TEST(ControlAssist, InvalidThenStalePathTurnsTheAssistanceOffWithItsReason) {
       bus.wait_until([](const CommandMsg& c, const StatusMsg&,
                         const GuidanceMsg& g) { return !g.active && g.blend == 0.0 && c.v_eta_m_s > 0.0; },
                      1.0));
+  {
+    // control/status carries the estimates (d' < 0 and w_y' < 0 on e2 > 0 at heading 0) and
+    // the weight they are commanded with: the command of the same cycle (same stamp) is
+    // V sin(beta) (the assistance fading out) minus what they add up to, weighted.
+    int pairs = 0;
+    const auto commands = bus.commands_since(t_last);
+    for (const auto& st : bus.statuses_since(t_last)) {
+      if (!reason_is(st.msg, cohelm_control_ASSIST_PATH_STALE)) continue;
+      for (const auto& c : commands) {
+        if (c.msg.stamp_ns != st.msg.stamp_ns) continue;
+        ++pairs;
+        EXPECT_LT(st.msg.drift_m_s, 0.0);
+        EXPECT_LT(st.msg.current_y_m_s, 0.0);
+        EXPECT_GT(st.msg.compensation_weight, 0.0);
+        EXPECT_LE(st.msg.compensation_weight, 1.0);
+        EXPECT_NEAR(c.msg.v_eta_m_s,
+                    st.msg.speed_m_s * std::sin(st.msg.beta_rad) -
+                        st.msg.compensation_weight * (st.msg.drift_m_s + st.msg.current_y_m_s),
+                    1e-9);
+      }
+    }
+    EXPECT_GT(pairs, 5);
+  }
   EXPECT_TRUE(
       bus.wait_until([](const CommandMsg& c, const StatusMsg&,
                         const GuidanceMsg& g) { return !g.active && g.blend == 0.0 && c.v_eta_m_s == 0.0; },

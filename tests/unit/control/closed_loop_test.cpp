@@ -392,7 +392,7 @@ TEST(ClosedLoop, DriftEstimateRemovesTheOffsetOfACrossCurrent) {
   off.drift_gain_1_s2 = 0.0;
   off.current_gain_1_s2 = 0.0;
   ControlParams on;
-  on.current_gain_1_s2 = 0.3;  // the world-frame estimate on (off by default)
+  on.current_gain_1_s2 = 0.3;  // the world-frame estimate on (the default)
   on.drift_hold_s = 10.0;
   const geometry::Path l = line();
   const geometry::Vec2 w{-0.1 * std::sin(0.4), 0.1 * std::cos(0.4)};  // to the path's left
@@ -438,7 +438,7 @@ TEST(ClosedLoop, CurrentEstimateLearnedAcrossKeepsTheSpeedOverGroundHeadOn) {
   ControlParams lateral_only;
   lateral_only.current_gain_1_s2 = 0.0;
   ControlParams on;
-  on.current_gain_1_s2 = 0.3;  // the world-frame estimate on (off by default)
+  on.current_gain_1_s2 = 0.3;  // the world-frame estimate on (the default)
   on.drift_hold_s = 10.0;
   const double V = 0.15;
   const double s_leg2 = 4.0 + 0.5 * geometry::kPi * 0.7;

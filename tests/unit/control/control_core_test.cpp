@@ -550,8 +550,7 @@ namespace {
 TEST(ControlCore, CurrentCompensationIsHeldThroughAGapThenFades) {
   ControlParams p;
   p.initial_mode = Mode::kCc;
-  p.current_gain_1_s2 = 0.3;  // the world-frame estimate on (off by default)
-  p.drift_hold_s = 2.0;
+  p.drift_hold_s = 2.0;  // the world-frame estimate on (the default)
   ControlCore core(p);
   std::int64_t t = 0;
   // 2 s with the path 0.1 m to the left: d and w adapt (both toward v_eta > 0).
@@ -575,12 +574,19 @@ TEST(ControlCore, CurrentCompensationIsHeldThroughAGapThenFades) {
   EXPECT_DOUBLE_EQ(o.command.v_eta_m_s, -(d + w.y));  // the estimate is frozen in the gap
   EXPECT_DOUBLE_EQ(o.command.v_xi_m_s, 0.2 - w.x);
   EXPECT_EQ(core.current_weight(), 1.0);
+  // control/status carries the estimates and their weight (what the recorder keeps).
+  EXPECT_EQ(o.status.drift_m_s, d);
+  EXPECT_EQ(o.status.current_m_s.x, w.x);
+  EXPECT_EQ(o.status.current_m_s.y, w.y);
+  EXPECT_EQ(o.status.compensation_weight, 1.0);
   // After drift_hold_s it fades over fade_out_s (0.3 s) and is gone.
   for (int i = 0; i < 50; ++i) o = gap_step();  // 2 s in the gap
   EXPECT_GT(o.command.v_eta_m_s, 0.0);
   for (int i = 0; i < 20; ++i) o = gap_step();  // 0.4 s more
   EXPECT_EQ(o.command.v_eta_m_s, 0.0);
   EXPECT_EQ(o.command.v_xi_m_s, 0.2);
+  EXPECT_EQ(o.status.compensation_weight, 0.0);
+  EXPECT_EQ(o.status.current_m_s.y, w.y);  // held, not applied
 
   // The assistance-off button: the compensation fades with the assistance, no hold.
   core = ControlCore(p);

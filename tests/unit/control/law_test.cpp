@@ -67,7 +67,7 @@ TEST(Clf, CurrentEstimateCancelsTheCrossTermOfV1) {
   // gradient (kappa = 1) the adaptation w_hat' = (k_w / K2) R phi makes
   // V1' = V0' - (K2 / k_w) w~ . w_hat' = a0 + b omega exactly, whatever w, w_hat, heading.
   ControlParams p;
-  p.current_gain_1_s2 = 0.3;  // the world-frame estimate on (off by default)
+  p.current_gain_1_s2 = 0.3;  // the world-frame estimate on (the default)
   p.drift_along_gain = 1.0;
   p.k2_1_m2 = 1.5;  // K2 != K3, so that a swapped weight shows
   p.k3_1_rad2 = 0.7;

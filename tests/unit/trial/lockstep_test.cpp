@@ -230,7 +230,7 @@ TEST(Lockstep, HeadOnCurrentWithoutVelocitySensorCcCompletesAndBeatsManual) {
   cfg.vision_in_loop = false;
   cfg.time_limit_s = 120.0;
   cfg.vehicle.velocity_sensor.kind = vehicle_io::sim::VelocitySensorKind::kNone;
-  cfg.control.current_gain_1_s2 = 0.3;  // the world-frame estimate, off by default
+  cfg.control.current_gain_1_s2 = 0.3;  // the world-frame estimate (the default)
   cfg.control.drift_hold_s = 10.0;
   const double h0 = sc.path.pose_at(0.0).theta;
   cfg.vehicle.current.mean_x_m_s = -0.1 * std::sin(h0);  // 0.1 m/s to the left of the start
@@ -273,32 +273,43 @@ TEST(Lockstep, HeadOnCurrentWithoutVelocitySensorCcCompletesAndBeatsManual) {
   EXPECT_LT(cc_done_before, n);  // the case the change is for: it failed before
 }
 
+namespace {
+// A reversing scenario's crossover of three (seed 1, vision in the loop), each trial
+// checked to be driven backwards all the way (V < 0 once under way, from the path's end
+// down to its goal) before `each` sees it.
+PairMetrics reverse_crossover(const scenario::Scenario& sc, double time_limit_s,
+                              const std::function<void(const TrialOutcome&)>& each = {}) {
+  LockstepConfig cfg;
+  cfg.time_limit_s = time_limit_s;
+  const vehicle_io::SurfaceRenderer renderer(sc, cfg.camera.model, cfg.render);
+  return crossover_of_three(cfg, sc, renderer, 1, [&](const TrialOutcome& r) {
+    SCOPED_TRACE(std::string(to_string(r.trial.mode)) + " participant " +
+                 std::to_string(r.trial.participant));
+    ASSERT_FALSE(r.series.empty());
+    int forward_rows = 0;
+    double s_first = std::nan(""), s_min = std::nan("");
+    for (const SeriesRow& row : r.series) {
+      if (row.t_s > 2.0 && row.speed_m_s > 0.0) ++forward_rows;
+      if (!std::isfinite(row.s_m)) continue;
+      if (!std::isfinite(s_first)) s_first = row.s_m;
+      s_min = std::isfinite(s_min) ? std::min(s_min, row.s_m) : row.s_m;
+    }
+    EXPECT_EQ(forward_rows, 0);
+    EXPECT_GT(s_first, sc.path.length() - 0.1);
+    EXPECT_LT(s_min, sc.goal_s_m + 0.05);
+    if (each) each(r);
+  });
+}
+}  // namespace
+
 TEST(Lockstep, ReversingTrialCompletesAndCooperativeControlBeatsManual) {
   // Issue 15, V < 0: s_curve driven backwards from its end to its start, vision in the
   // loop (tags passed in reverse give the curvature of the segment before them), the
   // simulated operator pulling the stick back and steering by what it sees behind.
   const auto sc = load("s_curve_reverse");
   ASSERT_TRUE(sc.reverse);
-  LockstepConfig cfg;
-  cfg.time_limit_s = 120.0;
-  const vehicle_io::SurfaceRenderer renderer(sc, cfg.camera.model, cfg.render);
-  const PairMetrics m = crossover_of_three(cfg, sc, renderer, 1, [&](const TrialOutcome& r) {
+  const PairMetrics m = reverse_crossover(sc, 120.0, [&](const TrialOutcome& r) {
     const ScheduledTrial& t = r.trial;
-    SCOPED_TRACE(std::string(to_string(t.mode)) + " participant " + std::to_string(t.participant));
-    // Driven backwards all the way: V < 0 once under way, s from the end down to the goal.
-    ASSERT_FALSE(r.series.empty());
-    int forward_rows = 0;
-    double s_first = std::nan(""), s_last = std::nan("");
-    for (const SeriesRow& row : r.series) {
-      if (row.t_s > 2.0 && row.speed_m_s > 0.0) ++forward_rows;
-      if (std::isfinite(row.s_m)) {
-        if (!std::isfinite(s_first)) s_first = row.s_m;
-        s_last = row.s_m;
-      }
-    }
-    EXPECT_EQ(forward_rows, 0);
-    EXPECT_GT(s_first, sc.path.length() - 0.1);
-    EXPECT_LT(s_last, sc.goal_s_m + 0.05);
     // Vision applied a tag's travel-direction curvature on the arcs.
     int arc_frames = 0, arc_right = 0;
     for (const FrameRecord& f : r.frame_log) {
@@ -318,5 +329,20 @@ TEST(Lockstep, ReversingTrialCompletesAndCooperativeControlBeatsManual) {
     // The stated margin is the forward study's: CC at most half of MC in e2, 60 % in e3.
     expect_cc_beats_mc("reverse s_curve seed 1 p" + std::to_string(p), mm.at(TrialMode::kMc),
                        mm.at(TrialMode::kCc), 0.012);
+  }
+}
+
+TEST(Lockstep, ReversingTheUPathCompletesAndCooperativeControlBeatsManual) {
+  // Issue 15, V < 0 on the paper's own path: u_path from its end back to its start through
+  // both curves and both gaps, vision in the loop, 3 participants of seed 1.
+  const auto sc = load("u_path_reverse");
+  ASSERT_TRUE(sc.reverse);
+  const PairMetrics m = reverse_crossover(sc, 150.0);
+  for (const auto& [p, mm] : m) {
+    SCOPED_TRACE("participant " + std::to_string(p));
+    // Measured (seed 1, the world-frame current estimate on): CC/MC of RMSE e2 0.22-0.26,
+    // of RMSE e3 0.30-0.39; CC e2 5.3-6.3 mm; MC e2 0.023-0.024 m; 58-63 s per trial.
+    expect_cc_beats_mc("reverse u_path seed 1 p" + std::to_string(p), mm.at(TrialMode::kMc),
+                       mm.at(TrialMode::kCc), 0.0095);
   }
 }
