@@ -3,12 +3,13 @@ report) with vehicle_io talking MAVLink to the ArduSub stand-in and vision fed f
 stand-in's H.264 RTP stream through camera_source. CC must still beat MC on lateral RMSE,
 and every process must stop cleanly.
 
-The margin is smaller than the sim backend's (it_demo: CC/MC e2 < 0.5): a stock BlueROV2 has
-no velocity control, so vehicle_io sends feed-forward thrust without velocity feedback and
-the hull slips sideways in the turns (the sim backend's velocity PI and Coriolis
-feed-forward hold it). Measured on s_curve, participant 1, 2 runs: CC/MC e2 0.72 and 0.72, e3 0.26 and 0.26 (MC e2
-0.090 m, CC 0.065 m). Accepted: CC below MC in e2 (what the issue asks) and e3 below 0.6
-(it_demo's bound)."""
+The margin is the sim backend's (it_demo: CC/MC e2 < 0.5, e3 < 0.6). A stock BlueROV2 has no
+velocity control, so vehicle_io sends feed-forward thrust without velocity feedback; with
+the damping alone in it the hull slipped sideways in the turns and lagged seconds behind a
+sway command, and CC/MC was 0.72 (world-frame current estimate off) or 1.9 (on). With the
+whole inverse hull model along a 0.3 s velocity reference (services/vehicle_io/README.md),
+measured on s_curve, participant 1, the default law, 2 runs at load 4.7-5.3: CC/MC e2 0.19
+and 0.22, e3 0.30 and 0.32 (MC e2 0.044-0.045 m, CC 0.0084-0.0098 m)."""
 import json
 import math
 import os
@@ -19,7 +20,7 @@ from pathlib import Path
 
 ROOT = Path(os.environ["COHELM_SOURCE_DIR"])
 BIN = Path(os.environ["COHELM_BIN_DIR"])
-CC_OVER_MC_MAX = {"rmse_e2_m": 1.0, "rmse_e3_rad": 0.6}
+CC_OVER_MC_MAX = {"rmse_e2_m": 0.5, "rmse_e3_rad": 0.6}
 
 
 class DemoMavlink(unittest.TestCase):

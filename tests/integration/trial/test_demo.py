@@ -31,8 +31,10 @@ SCENARIO = "s_curve"
 #   single CC run, which that CI run missed at CC e3 0.942), and 3 of issue 15's reversing
 #   branch at load 9-11, one with a build beside it (CC e2 1.238, CC e3 not reached):
 #     MC e2 1.094-1.111, MC e3 1.074-1.097, CC e2 1.063-1.238, CC e3 0.911-0.998
-#   (the world-frame current estimate, now off by default, gave in 9 runs CC e2 1.100-1.207,
-#   CC e3 0.995-1.075 against its own lockstep CC e2 0.00838 m, e3 0.0449 rad)
+#   with issue 15's world-frame current estimate (the default; lockstep MC unchanged, CC e2
+#   0.00838 m, e3 0.0449 rad), 9 runs of tools/demo.sh --scenario s_curve: 6 on the idle
+#   machine (load 0.6-1.7), 3 beside three busy loops (load 3.7-5.3):
+#     MC e2 1.090-1.108, MC e3 1.071-1.087, CC e2 1.100-1.207, CC e3 0.995-1.075
 # Live MC is about 10 % worse than lockstep (was 4 % with the ideal sensor). Likely cause
 # (not isolated): without velocity sensor the vehicle's unmeasured drift (accelerometer bias
 # and noise through the estimate) differs with the simulator's step (rates.step_hz live, 1 ms
@@ -40,10 +42,10 @@ SCENARIO = "s_curve"
 # the measured range (the last set) widened on each side by its own width (at least 0.05),
 # the lower end at most 1.
 MEASURED_RATIO = {
-    ("MC", "rmse_e2_m"): (1.094, 1.111),
-    ("MC", "rmse_e3_rad"): (1.074, 1.097),
-    ("CC", "rmse_e2_m"): (1.063, 1.238),
-    ("CC", "rmse_e3_rad"): (0.911, 0.998),
+    ("MC", "rmse_e2_m"): (1.090, 1.108),
+    ("MC", "rmse_e3_rad"): (1.071, 1.087),
+    ("CC", "rmse_e2_m"): (1.100, 1.207),
+    ("CC", "rmse_e3_rad"): (0.995, 1.075),
 }
 
 
@@ -55,8 +57,8 @@ def ratio_band(lo, hi):
 # The headline on the live path: CC below MC by the margin the lockstep test states
 # (tests/unit/trial/lockstep_test.cpp); live measured CC/MC 0.167-0.177 in e2 and
 # 0.366-0.429 in e3 (the 8 runs above), 0.156-0.164 and 0.368-0.391 with event-driven control,
-# 0.153-0.164 and 0.282-0.309 with issue 15's defaults (14 of the runs above), 0.195-0.213 and
-# 0.288-0.312 with the world-frame current estimate on.
+# 0.153-0.164 and 0.282-0.309 with the lateral-only estimate (14 of the runs above), 0.195-0.213
+# and 0.288-0.312 with the world-frame current estimate (the 9 runs above).
 CC_OVER_MC_MAX = {"rmse_e2_m": 0.5, "rmse_e3_rad": 0.6}
 
 
