@@ -81,5 +81,22 @@ class Conditions(unittest.TestCase):
         self.assertIn("factors.warp_drive: unknown factor", p.stderr)
 
 
+    def test_every_shipped_grid_loads_and_names_real_scenarios(self):
+        # deploy/experiments/*.yaml as a user would pass them: the grid parses, every
+        # condition's scenario file exists, and the count is the one its header states.
+        import sys
+        sys.path.insert(0, str(ROOT / "tools"))
+        import conditions as cond
+        grids = sorted((ROOT / "deploy" / "experiments").glob("*.yaml"))
+        self.assertGreaterEqual(len(grids), 2)
+        expected = {"conditions.yaml": 48, "reversing.yaml": 12}
+        for g in grids:
+            grid = cond.load_grid(g)
+            cs = cond.conditions(grid)
+            self.assertEqual(len(cs), expected.get(g.name, len(cs)), g.name)
+            for c in cs:
+                self.assertTrue(cond.find_scenario(str(c.get("scenario", "u_path"))).is_file(), (g.name, c))
+
+
 if __name__ == "__main__":
     unittest.main()
