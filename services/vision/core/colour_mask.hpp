@@ -33,6 +33,12 @@ class ColourMask {
   /// mask := 255 where the CV_8UC3 BGR pixel is inside the window, else 0 (CV_8UC1, same size).
   void apply(const cv::Mat& bgr, cv::Mat& mask) const;
 
+  /// Whether the colour (8-bit B, G, R) is inside the window (what apply() writes as 255).
+  bool contains(std::uint8_t b, std::uint8_t g, std::uint8_t r) const {
+    const std::uint32_t k = (std::uint32_t{b} << 16) | (std::uint32_t{g} << 8) | std::uint32_t{r};
+    return ((bits_[k >> 6] >> (k & 63u)) & 1u) != 0;
+  }
+
  private:
   std::vector<std::uint64_t> bits_;  ///< bit (b << 16 | g << 8 | r)
 };

@@ -52,6 +52,12 @@ bool dims_ok(int w, int h, const DecodeLimits& lim, std::string& why) {
 
 }  // namespace
 
+bool reduces(int width_px, const DecodeLimits& lim, DecodeFor what) {
+  if (lim.reduce_above_width_px > 0 && width_px > lim.reduce_above_width_px) return true;
+  return what == DecodeFor::kTape && lim.reduce_tape_above_width_px > 0 &&
+         width_px > lim.reduce_tape_above_width_px;
+}
+
 std::optional<JpegInfo> peek_jpeg(std::span<const std::uint8_t> d, std::string* reason) {
   if (d.size() < 4 || d[0] != 0xFF || d[1] != 0xD8) {
     fail(reason, "not a JPEG (no SOI marker)");
@@ -113,7 +119,7 @@ std::optional<JpegInfo> peek_jpeg(std::span<const std::uint8_t> d, std::string* 
   return std::nullopt;
 }
 
-DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim, cv::Mat* reuse) {
+DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim, cv::Mat* reuse, DecodeFor what) {
   const std::span<const std::uint8_t> d = frame.data;
   if (d.empty()) return bad("empty frame");
   if (d.size() > lim.max_bytes) return bad("frame exceeds max_bytes: " + std::to_string(d.size()));
@@ -132,10 +138,10 @@ DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim, cv::M
         if (info->progressive && !lim.allow_progressive) return bad("progressive JPEG not allowed");
         if (!has_eoi(d)) return bad("truncated JPEG (no end-of-image marker)");
         const cv::_InputArray in(d.data(), static_cast<int>(d.size()));
-        const bool reduce = lim.reduce_above_width_px > 0 && info->width_px > lim.reduce_above_width_px;
-        const int mode = info->components == 1
-                             ? (reduce ? cv::IMREAD_REDUCED_GRAYSCALE_2 : cv::IMREAD_GRAYSCALE)
-                             : (reduce ? cv::IMREAD_REDUCED_COLOR_2 : cv::IMREAD_COLOR);
+        const bool reduce = reduces(info->width_px, lim, what);
+        const bool gray = info->components == 1 || what == DecodeFor::kTags;
+        const int mode = gray ? (reduce ? cv::IMREAD_REDUCED_GRAYSCALE_2 : cv::IMREAD_GRAYSCALE)
+                              : (reduce ? cv::IMREAD_REDUCED_COLOR_2 : cv::IMREAD_COLOR);
         cv::Mat img;
         if (reuse != nullptr) {
           cv::imdecode(in, mode, reuse);
@@ -152,7 +158,7 @@ DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim, cv::M
         }
         out.width_px = info->width_px;
         out.height_px = info->height_px;
-        (info->components == 1 ? out.gray : out.bgr) = std::move(img);
+        (gray ? out.gray : out.bgr) = std::move(img);
         break;
       }
       case Encoding::kGray8:
@@ -170,8 +176,7 @@ DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& lim, cv::M
         cv::Mat img(frame.height_px, frame.width_px, channels == 3 ? CV_8UC3 : CV_8UC1, px);
         out.width_px = frame.width_px;
         out.height_px = frame.height_px;
-        if (lim.reduce_above_width_px > 0 && frame.width_px > lim.reduce_above_width_px &&
-            frame.width_px % 2 == 0 && frame.height_px % 2 == 0) {
+        if (reduces(frame.width_px, lim, what) && frame.width_px % 2 == 0 && frame.height_px % 2 == 0) {
           cv::Mat small;
           cv::resize(img, small, cv::Size(frame.width_px / 2, frame.height_px / 2), 0, 0, cv::INTER_AREA);
           img = small;

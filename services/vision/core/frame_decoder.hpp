@@ -42,6 +42,12 @@ struct DecodeLimits {
   /// average of raw frames with even sizes): a 1280x720 frame then costs what a 640x360
   /// one does, and the tape still spans ~13 px. Default 960, 0 = never, px.
   int reduce_above_width_px{960};
+  /// Issue 13: the tape of frames wider than this (and not wider than reduce_above_width_px)
+  /// is measured on a half-size decode; the tag detector gets a full-size grayscale decode of
+  /// its own on the frames it runs on (DecodeFor). At 640x480 the half-size colour decode
+  /// costs 0.6 of the full one, and the tape, measured on the colour between pixels, is as
+  /// accurate. Default 480, 0 = never, px.
+  int reduce_tape_above_width_px{480};
 };
 
 /// Width and height read from a JPEG header.
@@ -55,6 +61,17 @@ struct JpegInfo {
 /// Parses the JPEG marker chain up to the first SOF segment. Returns nullopt and sets
 /// *reason (when given) if the data is not a well-formed JPEG header.
 std::optional<JpegInfo> peek_jpeg(std::span<const std::uint8_t> data, std::string* reason = nullptr);
+
+/// Which image of the frame decode_frame() makes.
+enum class DecodeFor : std::uint8_t {
+  kAll = 0,   ///< one image for the tape and the tags
+  kTape = 1,  ///< the tape detector's image
+  kTags = 2,  ///< the tag detector's image (gray when the frame is a JPEG)
+};
+
+/// Whether decode_frame() decodes a frame of this width for `what` at half size (raw frames
+/// also need even sizes).
+bool reduces(int width_px, const DecodeLimits& limits, DecodeFor what);
 
 /// A decoded frame: exactly one of bgr / gray is non-empty when ok.
 struct DecodedFrame {
@@ -72,6 +89,10 @@ struct DecodedFrame {
 /// kept from frame to frame when the size does not change (no allocation and no fresh pages
 /// per frame); the returned image then shares it, so it is valid until the next call with
 /// the same reuse.
-DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& limits, cv::Mat* reuse = nullptr);
+/// what: the image for the tape and the tags (reduce_above_width_px), the tape's image
+/// (reduce_tape_above_width_px too), or the tags' (reduce_above_width_px; a colour JPEG is
+/// decoded straight to gray).
+DecodedFrame decode_frame(const FrameView& frame, const DecodeLimits& limits, cv::Mat* reuse = nullptr,
+                          DecodeFor what = DecodeFor::kAll);
 
 }  // namespace cohelm::vision

@@ -24,22 +24,45 @@ Vec2 unit(Vec2 v) {
   return n > 0.0 ? (1.0 / n) * v : Vec2{1.0, 0.0};
 }
 
-// Bilinear value of a 0/255 mask, scaled to 0..1; false outside the image (also for NaN).
-bool sample_mask(const cv::Mat& m, Pixel p, double& out) {
+// The four pixels around p and their bilinear weights; false outside the image (also NaN).
+struct Cell {
+  const std::uint8_t* r0;  // row v0
+  const std::uint8_t* r1;  // row v0 + 1 (clamped)
+  int u0, u1;
+  double w00, w01, w10, w11;
+  double at(int k, int ch) const {
+    return w00 * r0[u0 * ch + k] + w01 * r0[u1 * ch + k] + w10 * r1[u0 * ch + k] + w11 * r1[u1 * ch + k];
+  }
+};
+
+bool cell_at(const cv::Mat& m, Pixel p, Cell& c) {
   if (!(p.u >= 0.0 && p.v >= 0.0 && p.u <= m.cols - 1.0 && p.v <= m.rows - 1.0)) return false;
-  const int u0 = static_cast<int>(p.u);
   const int v0 = static_cast<int>(p.v);
-  const int u1 = std::min(u0 + 1, m.cols - 1);
-  const int v1 = std::min(v0 + 1, m.rows - 1);
-  const double fu = p.u - u0;
+  c.u0 = static_cast<int>(p.u);
+  c.u1 = std::min(c.u0 + 1, m.cols - 1);
+  c.r0 = m.ptr<std::uint8_t>(v0);
+  c.r1 = m.ptr<std::uint8_t>(std::min(v0 + 1, m.rows - 1));
+  const double fu = p.u - c.u0;
   const double fv = p.v - v0;
-  const std::uint8_t* r0 = m.ptr<std::uint8_t>(v0);
-  const std::uint8_t* r1 = m.ptr<std::uint8_t>(v1);
-  out = ((1.0 - fu) * (1.0 - fv) * r0[u0] + fu * (1.0 - fv) * r0[u1] + (1.0 - fu) * fv * r1[u0] +
-         fu * fv * r1[u1]) /
-        255.0;
+  c.w00 = (1.0 - fu) * (1.0 - fv);
+  c.w01 = fu * (1.0 - fv);
+  c.w10 = (1.0 - fu) * fv;
+  c.w11 = fu * fv;
   return true;
 }
+
+// Bilinear value of a 0/255 mask, scaled to 0..1; false outside the image.
+bool sample_mask(const cv::Mat& m, Pixel p, double& out) {
+  Cell c{};
+  if (!cell_at(m, p, c)) return false;
+  out = c.at(0, 1) / 255.0;
+  return true;
+}
+
+// Bisection steps of an edge between two profile samples (half a pixel apart): 1/32 px.
+constexpr int kEdgeBisections = 4;
+// How many samples the edge's bracket may move from the mask's edge.
+constexpr int kEdgeBracketSamples = 2;
 
 enum class Probe : std::uint8_t { kOk, kNoTape, kOutside, kBadWidth, kTruncated };
 
@@ -57,8 +80,24 @@ struct Frame {
   Vec2 n;
 };
 
+// Whether the colour of the image, bilinearly interpolated at p, is tape colour: the test
+// the mask makes per pixel, between pixels. False outside the image.
+bool tape_colour_at(const cv::Mat& img, const ColourMask& table, const TapeColour& c, Pixel p) {
+  Cell cell{};
+  if (!cell_at(img, p, cell)) return false;
+  const int ch = img.channels();
+  std::array<std::uint8_t, 3> px{};
+  for (int k = 0; k < ch; ++k)
+    px[static_cast<std::size_t>(k)] = cv::saturate_cast<std::uint8_t>(cell.at(k, ch));
+  if (ch == 1) return px[0] >= c.gray_min && px[0] <= c.gray_max;
+  return table.contains(px[0], px[1], px[2]);
+}
+
 struct ProbeSetup {
   const cv::Mat* sel;
+  const cv::Mat* image;      // the frame the mask came from (edges are refined on it)
+  const ColourMask* table;   // its colour window
+  const TapeColour* colour;  // (the intensity window of gray frames)
   const CameraModel* cam;
   double h_m;
   double half_span_m;  // how far each side of the expected centreline a profile looks
@@ -94,6 +133,40 @@ Profile probe(const ProbeSetup& s, const Frame& f, double a, std::vector<double>
     const double f01 = std::abs(v1 - v0) > 1e-9 ? (0.5 - v0) / (v1 - v0) : 0.5;
     return pos(j0) + std::clamp(f01, 0.0, 1.0) * s.step_m;
   };
+  // The edge between samples j0 and j0 + 1, refined on the image itself: where its colour,
+  // interpolated between pixels, leaves the tape window (bisection). The mask only knows
+  // whole pixels, so on a half-size image its edges are coarse; the interpolated colour
+  // carries the sub-pixel position the decoder's low-pass kept. Without a bracket (speckle,
+  // an opening that moved the edge), the mask's crossing.
+  const auto is_tape = [&](double m) {
+    return tape_colour_at(*s.image, *s.table, *s.colour, geometry::project_body(*s.cam, c + m * f.n, s.h_m));
+  };
+  const auto edge = [&](int j0) {
+    double x_out = pos(j0);
+    double x_in = pos(j0 + 1);
+    const bool rising = vals[static_cast<std::size_t>(j0 + 1)] >= 0.5;  // tape after the edge
+    if (!rising) std::swap(x_out, x_in);
+    if (s.image == nullptr) return crossing(j0);
+    // The mask's edge may sit a sample or two off the colour's (the opening, whole pixels).
+    const double out_dir = x_out < x_in ? -s.step_m : s.step_m;
+    int widen = 0;
+    while (is_tape(x_out) && widen < kEdgeBracketSamples) {
+      x_in = x_out;
+      x_out += out_dir;
+      ++widen;
+    }
+    while (!is_tape(x_in) && widen < kEdgeBracketSamples) {
+      x_out = x_in;
+      x_in -= out_dir;
+      ++widen;
+    }
+    if (is_tape(x_out) || !is_tape(x_in)) return crossing(j0);
+    for (int k = 0; k < kEdgeBisections; ++k) {
+      const double mid = 0.5 * (x_out + x_in);
+      (is_tape(mid) ? x_in : x_out) = mid;
+    }
+    return 0.5 * (x_out + x_in);
+  };
   double best_dist = 1e9;
   bool found = false;
   Probe best_result = Probe::kNoTape;
@@ -114,8 +187,8 @@ Profile probe(const ProbeSetup& s, const Frame& f, double a, std::vector<double>
     } else if (!inside[static_cast<std::size_t>(js - 1)] || !inside[static_cast<std::size_t>(je + 1)]) {
       result = Probe::kOutside;
     } else {
-      lo = crossing(js - 1);
-      hi = crossing(je);
+      lo = edge(js - 1);
+      hi = edge(je);
     }
     const double mid = 0.5 * (lo + hi);
     const double dist = (lo <= 0.0 && hi >= 0.0) ? 0.0 : std::min(std::abs(lo), std::abs(hi));
@@ -322,7 +395,7 @@ TapeEstimate TapeDetector::detect(const cv::Mat& image, const CameraModel& cam, 
   fit.px_per_m = cam.fx_px / h_m;
   fit.ref_body = cam.offset_body_m;
   if (auto f = select_component(cam, h_m, fit)) return *f;
-  if (auto f = fit_centreline(cam, h_m, fit)) return *f;
+  if (auto f = fit_centreline(image, cam, h_m, fit)) return *f;
   if (auto f = check_crossing(fit)) return *f;
   return measure(fit, prior);
 }
@@ -430,7 +503,8 @@ std::optional<TapeEstimate> TapeDetector::select_component(const CameraModel& ca
   return std::nullopt;
 }
 
-std::optional<TapeEstimate> TapeDetector::fit_centreline(const CameraModel& cam, double h_m, Fit& fit) {
+std::optional<TapeEstimate> TapeDetector::fit_centreline(const cv::Mat& image, const CameraModel& cam,
+                                                         double h_m, Fit& fit) {
   const TapeParams& p = params_;
   const double px_per_m = fit.px_per_m;
   const cv::Point2f seed = fit.seed;
@@ -454,6 +528,9 @@ std::optional<TapeEstimate> TapeDetector::fit_centreline(const CameraModel& cam,
   const double A = p.fit_half_length_m;
   const int K = std::max(1, static_cast<int>(std::lround(A / p.station_step_m)));
   ProbeSetup ps{&sel_,
+                p.refine_edges_on_image ? &image : nullptr,
+                colour_mask_.get(),
+                &p.colour,
                 &cam,
                 h_m,
                 p.profile_half_span_widths * p.tape_width_m,

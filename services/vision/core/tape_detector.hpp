@@ -98,6 +98,9 @@ struct TapeParams {
   double profile_half_span_widths{2.0};
   /// Sampling step along a profile. Default 0.5 (sub-pixel edges), px.
   double profile_step_px{0.5};
+  /// Issue 13: refine each profile edge on the image's colour interpolated between pixels
+  /// (where it leaves the tape window), not on the mask's whole pixels. Default true.
+  bool refine_edges_on_image{true};
   /// Outlier gate of the fit: a profile further from the first fit than max(this x RMS,
   /// outlier_min_widths x tape width) is dropped once. Default 3, 1.
   double outlier_rms_factor{3.0};
@@ -159,7 +162,8 @@ class TapeDetector {
   std::optional<TapeEstimate> select_component(const geometry::CameraModel& cam, double h_m, Fit& fit);
   /// 3. The initial frame from the region's moments, then profiles and the local quadratic
   ///    centreline, re-centred on the crossing with the lateral axis until it settles.
-  std::optional<TapeEstimate> fit_centreline(const geometry::CameraModel& cam, double h_m, Fit& fit);
+  std::optional<TapeEstimate> fit_centreline(const cv::Mat& image, const geometry::CameraModel& cam,
+                                             double h_m, Fit& fit);
   /// 4. Tape present at the crossing (gaps, tape ends, image border) and the fit settled.
   std::optional<TapeEstimate> check_crossing(const Fit& fit) const;
   /// 5. e2, e3 and curvature at the crossing, oriented by the prior; width and confidence.

@@ -69,7 +69,7 @@ Observation VisionPipeline::process(const FrameView& frame, const geometry::Came
 
 Observation VisionPipeline::run(const FrameView& frame, const geometry::CameraModel& cam_in, double h_m,
                                 const TagTable& tags, std::int64_t t_ns) {
-  const DecodedFrame img = decode_frame(frame, config_.limits, &decoded_);
+  const DecodedFrame img = decode_frame(frame, config_.limits, &decoded_, DecodeFor::kTape);
   if (!img.ok) return invalid(ObservationStatus::kBadFrame, img.reason);
   const cv::Mat& any = img.bgr.empty() ? img.gray : img.bgr;
   if (img.width_px != cam_in.width_px || img.height_px != cam_in.height_px) {
@@ -114,13 +114,27 @@ Observation VisionPipeline::run(const FrameView& frame, const geometry::CameraMo
 
   const int every = std::max(1, config_.tag_every_n_frames);
   if (frames_ % static_cast<std::uint64_t>(every) == 0) {
-    const cv::Mat* gray = &img.gray;
-    if (img.gray.empty()) {
-      cv::cvtColor(img.bgr, gray_, cv::COLOR_BGR2GRAY);
+    // The tags want the full size when only the tape's image was reduced: a decode of their
+    // own (straight to gray), so the tape's image is the same kind on every frame.
+    DecodedFrame own;
+    const DecodedFrame* src = &img;
+    geometry::CameraModel tag_cam = cam;
+    if (img.scale > 1 && !reduces(img.width_px, config_.limits, DecodeFor::kTags)) {
+      own = decode_frame(frame, config_.limits, &decoded_tags_, DecodeFor::kTags);
+      if (own.ok) {  // (else a library fault: the tags take the tape's image)
+        src = &own;
+        tag_cam = geometry::reduced(cam_in, own.scale);
+        tag_cam.width_px = own.gray.empty() ? own.bgr.cols : own.gray.cols;
+        tag_cam.height_px = own.gray.empty() ? own.bgr.rows : own.gray.rows;
+      }
+    }
+    const cv::Mat* gray = &src->gray;
+    if (src->gray.empty()) {
+      cv::cvtColor(src->bgr, gray_, cv::COLOR_BGR2GRAY);
       gray = &gray_;
     }
     obs.tags_run = true;
-    update_tags(tag_detector_.detect(*gray), cam, h_m, tags,
+    update_tags(tag_detector_.detect(*gray), tag_cam, h_m, tags,
                 tape.status == ObservationStatus::kOk ? &tape : nullptr, t_ns, obs);
   }
   ++frames_;

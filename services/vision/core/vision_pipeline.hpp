@@ -112,7 +112,8 @@ class VisionPipeline {
   VisionConfig config_;
   TapeDetector tape_;
   TagDetector tag_detector_;
-  cv::Mat decoded_;  ///< the decoded image's buffer, kept between frames
+  cv::Mat decoded_;       ///< the decoded image's buffer, kept between frames
+  cv::Mat decoded_tags_;  ///< the tags' own decode (limits.reduce_tape_above_width_px), kept too
   cv::Mat gray_;
   std::uint64_t frames_{0};
   std::optional<std::int64_t> prior_t_ns_;

@@ -167,6 +167,39 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   const Figures st_decode_core = time_all(jpgs, repeats, [&](std::size_t i) {
     sink += static_cast<std::size_t>(vision::decode_frame(view(i), cfg.limits).bgr.cols);
   });
+  cv::Mat dec_half;
+  const Figures st_decode_half = time_all(jpgs, repeats, [&](std::size_t i) {
+    cv::imdecode(jpgs[i], cv::IMREAD_REDUCED_COLOR_2, &dec_half);
+    sink += static_cast<std::size_t>(dec_half.cols);
+  });
+  std::vector<cv::Mat> halves;
+  for (const auto& j : jpgs) halves.push_back(cv::imdecode(j, cv::IMREAD_REDUCED_COLOR_2));
+  const geometry::CameraModel cam_half = [&] {
+    geometry::CameraModel c = geometry::reduced(cam, 2);
+    c.width_px = halves.front().cols;
+    c.height_px = halves.front().rows;
+    return c;
+  }();
+  vision::TapeDetector tape_half(cfg.tape);
+  int tape_half_ok = 0;
+  const Figures st_tape_half = time_all(jpgs, repeats, [&](std::size_t i) {
+    tape_half_ok +=
+        tape_half.detect(halves[i], cam_half, 0.7, {}).status == vision::ObservationStatus::kOk ? 1 : 0;
+  });
+  // The tags on the half-size image instead (quad_decimate 1: the same quad-search grid as
+  // decimate 2 on the full size): what a half-size-only pipeline would save, and what it finds.
+  std::vector<cv::Mat> half_grays;
+  for (const cv::Mat& hb : halves) {
+    cv::Mat g;
+    cv::cvtColor(hb, g, cv::COLOR_BGR2GRAY);
+    half_grays.push_back(g);
+  }
+  vision::TagParams half_tag_params = cfg.tags;
+  half_tag_params.quad_decimate = 1;
+  vision::TagDetector half_tags(half_tag_params);
+  std::size_t n_half_tags = 0;
+  const Figures st_tags_half =
+      time_all(jpgs, repeats, [&](std::size_t i) { n_half_tags += half_tags.detect(half_grays[i]).size(); });
   const Figures st_decode_gray = time_all(jpgs, repeats, [&](std::size_t i) {
     sink += static_cast<std::size_t>(cv::imdecode(jpgs[i], cv::IMREAD_GRAYSCALE).cols);
   });
@@ -204,16 +237,18 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   // The target (issue 13): process() within 1.5x of a bare decode of the same frame. Timed
   // frame by frame, decode then process() back to back, so a loaded machine slows both alike.
   vision::VisionPipeline paired(cfg);
-  std::vector<double> dec_ms, proc_ms;
+  std::vector<double> dec_ms, proc_ms, proc_tag_ms, proc_between_ms;
   for (int r = 0; r < repeats; ++r) {
     for (std::size_t i = 0; i < jpgs.size(); ++i) {
       const auto t0 = Clock::now();
       sink += static_cast<std::size_t>(cv::imdecode(jpgs[i], cv::IMREAD_COLOR).cols);
       const auto t1 = Clock::now();
-      sink += paired.process(view(i), cam, 0.7, table, t_ns += 33'000'000).tag_ids.size();
+      const vision::Observation o = paired.process(view(i), cam, 0.7, table, t_ns += 33'000'000);
       const auto t2 = Clock::now();
+      sink += o.tag_ids.size();
       dec_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       proc_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+      (o.tags_run ? proc_tag_ms : proc_between_ms).push_back(proc_ms.back());
     }
   }
   const auto median = [](std::vector<double> v) {
@@ -238,6 +273,7 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
         return b / jpgs.size();
       }(),
       tape_ok, n_frames * repeats);
+  std::printf("  tape found on the half-size image in %d of %d runs\n", tape_half_ok, n_frames * repeats);
   std::printf("  %-44s %8s %8s %8s\n", "stage", "median", "p99", "x decode");
   const auto row = [&](const char* name, Figures f) {
     std::printf("  %-44s %6.3f ms %6.3f ms %6.2f\n", name, f.median_ms, f.p99_ms,
@@ -251,6 +287,9 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   row("  decode into a reused image (imdecode dst)", st_decode_reuse);
   row("  decode_frame() (header checks + imdecode)", st_decode_core);
   row("  decode straight to gray (IMREAD_GRAYSCALE)", st_decode_gray);
+  row("  decode at half size (IMREAD_REDUCED_COLOR_2)", st_decode_half);
+  row("  tape detector on the half-size image", st_tape_half);
+  row("  (not used) tags on the half-size gray, decimate 1", st_tags_half);
   row("  BGR -> HSV_FULL (cvtColor)", st_hsv);
   row("  BGR -> HSV + hue/sat/val window (inRange)", st_range);
   row("  the same mask from the colour table (core)", st_table);
@@ -265,11 +304,17 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
       "mean of the fastest 90 %% %.3f / %.3f ms = %.2f\n",
       median(proc_ms), median(dec_ms), median(proc_ms) / median(dec_ms), mean(proc_ms), mean(dec_ms),
       mean(proc_ms) / mean(dec_ms));
+  std::printf(
+      "  process() by frame kind, median: with tags (their own full-size gray decode) %.3f ms, between tags "
+      "%.3f ms\n",
+      median(proc_tag_ms), median(proc_between_ms));
   std::printf("  colour table built once per window in %.1f ms\n", table_ms);
   std::printf("  observations digest (%zu frames, tags every 3rd): %016llx\n", jpgs.size(),
               static_cast<unsigned long long>(digest));
-  std::printf("  process() / (decode + raw apriltag) = %.2f; tags found: raw %zu, tuned %zu\n",
-              full.median_ms / (decode.median_ms + raw_tags.median_ms), n_raw, n_tuned);
+  std::printf(
+      "  process() / (decode + raw apriltag) = %.2f; tags found: raw %zu, tuned %zu, tuned on the half-size "
+      "gray %zu\n",
+      full.median_ms / (decode.median_ms + raw_tags.median_ms), n_raw, n_tuned, n_half_tags);
   if (sink == 42) std::printf(" ");  // keeps the work observable
 }
 

@@ -61,6 +61,48 @@ TEST(DecodeFrame, GrayJpegComesBackGray) {
   EXPECT_EQ(f.gray.type(), CV_8UC1);
 }
 
+// Issue 13: the tape's image of a 640x480 frame is decoded at half size, the tags' at full
+// size and straight to gray; 1280x720 frames are halved for both (reduce_above_width_px).
+TEST(DecodeFrame, TheTapesImageIsHalfSizeAndTheTagsKeepTheFullSize) {
+  const cv::Mat img = test_image();
+  const auto j = to_jpeg(img, 95);
+  const DecodeLimits lim;
+  const DecodedFrame all = decode_frame(test::jpeg_view(j), lim, nullptr, DecodeFor::kAll);
+  const DecodedFrame tape = decode_frame(test::jpeg_view(j), lim, nullptr, DecodeFor::kTape);
+  const DecodedFrame tags = decode_frame(test::jpeg_view(j), lim, nullptr, DecodeFor::kTags);
+  ASSERT_TRUE(all.ok && tape.ok && tags.ok);
+  EXPECT_EQ(all.scale, 1);
+  EXPECT_EQ(all.bgr.cols, 640);
+  EXPECT_EQ(tape.scale, 2);
+  EXPECT_EQ(tape.bgr.cols, 320);
+  EXPECT_EQ(tape.bgr.rows, 240);
+  EXPECT_EQ(tape.width_px, 640);
+  EXPECT_EQ(tags.scale, 1);
+  EXPECT_TRUE(tags.bgr.empty());
+  EXPECT_EQ(tags.gray.cols, 640);
+  EXPECT_TRUE(reduces(640, lim, DecodeFor::kTape));
+  EXPECT_FALSE(reduces(640, lim, DecodeFor::kTags));
+  EXPECT_FALSE(reduces(480, lim, DecodeFor::kTape));
+  // The same choice for raw frames (an area average).
+  const DecodedFrame raw = decode_frame(test::bgr_view(img), lim, nullptr, DecodeFor::kTape);
+  ASSERT_TRUE(raw.ok);
+  EXPECT_EQ(raw.scale, 2);
+  EXPECT_EQ(raw.bgr.cols, 320);
+  // 0: never.
+  DecodeLimits never = lim;
+  never.reduce_tape_above_width_px = 0;
+  EXPECT_EQ(decode_frame(test::jpeg_view(j), never, nullptr, DecodeFor::kTape).bgr.cols, 640);
+  // Wider than reduce_above_width_px: halved for the tags as well.
+  cv::Mat hd;
+  cv::resize(img, hd, cv::Size(1280, 720));
+  const auto jhd = to_jpeg(hd, 90);
+  const DecodedFrame hd_tags = decode_frame(test::jpeg_view(jhd), lim, nullptr, DecodeFor::kTags);
+  ASSERT_TRUE(hd_tags.ok);
+  EXPECT_EQ(hd_tags.scale, 2);
+  EXPECT_EQ(hd_tags.gray.cols, 640);
+  EXPECT_EQ(decode_frame(test::jpeg_view(jhd), lim, nullptr, DecodeFor::kTape).scale, 2);
+}
+
 TEST(DecodeFrame, RejectsEmptyTruncatedAndNonJpeg) {
   const auto j = to_jpeg(test_image());
   const DecodeLimits lim;

@@ -1,6 +1,7 @@
 // The pipeline's state: curvature from AprilTags applied where the reference point
 // passes them, the fallback before any tag, the direction prior, statuses, determinism.
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -151,6 +152,42 @@ TEST(PipelineTags, DetectorRunsEveryNthFrame) {
       EXPECT_TRUE(d.obs[i].tag_ids.empty());
     }
   }
+}
+
+// Issue 13: the tape measured on the half-size decode of 640x480 frames (the default) is
+// as accurate as on the full size, and the tags, on their own full-size decode, are the same.
+TEST(Pipeline, HalfSizeTapeImageIsAsAccurateAndTheTagsAreUnchanged) {
+  const TaggedScene t = s_curve();
+  VisionConfig full;
+  full.limits.reduce_tape_above_width_px = 0;
+  const Drive h = drive(t, VisionConfig{}, 0.4, 4.5);
+  const Drive f = drive(t, full, 0.4, 4.5);
+  ASSERT_EQ(h.obs.size(), f.obs.size());
+  double ss_h = 0.0, ss_f = 0.0, ss3_h = 0.0, ss3_f = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < h.obs.size(); ++i) {
+    EXPECT_EQ(h.obs[i].tag_ids, f.obs[i].tag_ids) << i;
+    EXPECT_EQ(h.obs[i].last_tag_id, f.obs[i].last_tag_id) << i;
+    ASSERT_EQ(h.obs[i].valid, f.obs[i].valid) << i << " " << h.obs[i].reason << " / " << f.obs[i].reason;
+    if (!h.obs[i].valid) continue;
+    ss_h += std::pow(h.obs[i].e2_m - h.truth[i].err.e2, 2);
+    ss_f += std::pow(f.obs[i].e2_m - f.truth[i].err.e2, 2);
+    ss3_h += std::pow(geometry::wrap_pi(h.obs[i].e3_rad - h.truth[i].err.e3), 2);
+    ss3_f += std::pow(geometry::wrap_pi(f.obs[i].e3_rad - f.truth[i].err.e3), 2);
+    ++n;
+  }
+  ASSERT_GT(n, 150);
+  const double rms_h = std::sqrt(ss_h / n), rms_f = std::sqrt(ss_f / n);
+  const double rms3_h = std::sqrt(ss3_h / n), rms3_f = std::sqrt(ss3_f / n);
+  std::printf(
+      "s-curve drive, %d valid frames: e2 RMS %.4f mm half-size, %.4f mm full size; e3 RMS %.3f / %.3f deg\n",
+      n, 1e3 * rms_h, 1e3 * rms_f, rms3_h / kDeg, rms3_f / kDeg);
+  EXPECT_LT(rms_h, 1e-3);
+  EXPECT_LT(rms3_h, 0.6 * kDeg);
+  EXPECT_NE(ss_h, ss_f);  // two different images were measured
+  // Not worse than the full size beyond the painted scene's noise.
+  EXPECT_LT(rms_h, 1.5 * rms_f + 1e-4);
+  EXPECT_LT(rms3_h, 1.5 * rms3_f + 0.02 * kDeg);
 }
 
 TEST(Pipeline, UnknownCameraDistance) {

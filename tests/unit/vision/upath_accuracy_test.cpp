@@ -118,9 +118,11 @@ TEST(UPathAccuracy, RandomPosesOverTheEnvelope) {
       st.gap_valid, st.gap);
   EXPECT_LT(st.rms2(), 0.01);
   EXPECT_LT(st.rms3(), 1.0 * kDeg);
-  // Measured: 0.2 mm and 0.2 deg; the requirement above, a regression guard here.
-  EXPECT_LT(st.rms2(), 0.002);
-  EXPECT_LT(st.rms3(), 0.4 * kDeg);
+  // Measured: 0.05 mm and 0.13 deg (issue 13: edges refined on the interpolated colour, the
+  // tape on the half-size decode; before: 0.12 mm and 0.18 deg); the requirement above, a
+  // regression guard here.
+  EXPECT_LT(st.rms2(), 0.0005);
+  EXPECT_LT(st.rms3(), 0.3 * kDeg);
   ASSERT_GT(st.path, 300);
   ASSERT_GT(st.gap, 80);
   EXPECT_GE(st.path_valid, 0.99 * st.path);
@@ -128,7 +130,8 @@ TEST(UPathAccuracy, RandomPosesOverTheEnvelope) {
 }
 
 // Harsher camera: 4x the noise, 2.5x the blur, 3.5x the lighting variation, JPEG q60.
-// Measured: e2 RMS 0.14 mm, e3 RMS 0.10 deg, every path frame valid.
+// Measured: e2 RMS 0.09 mm, e3 RMS 0.08 deg, every path frame valid (before issue 13: 0.14 mm,
+// 0.10 deg).
 TEST(UPathAccuracy, HoldsUnderNoiseBlurLightingAndCoarseJpeg) {
   vehicle_io::RenderOptions opt;
   opt.noise_sigma = 8.0;
