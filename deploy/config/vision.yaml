@@ -45,6 +45,7 @@ tags:
   min_decision_margin: 20  # [0, 255] 1; weaker decodes are dropped
   refine_edges: true  # true or false; snap quad edges to the full-resolution gradient
   tag_every_n_frames: 3  # [1, 30] frames; run the tag detector on every Nth frame
+  tag_full_size_decode: false  # true or false; frames whose tape is measured at half size (limits.reduce_tape_above_width_px): decode them again at full size for the tags instead of running the tags on the half-size image with half the quad decimation
   tag_pending_timeout_s: 5  # [0.1, 60] s; a tag seen ahead and not seen again for this long is forgotten
   tag_pass_margin_m: 0  # [-0.2, 0.5] m; a tag counts as passed when its centre is this far ahead of the reference point or less
 pipeline:

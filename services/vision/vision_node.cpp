@@ -106,6 +106,10 @@ void describe(config::Binder& b, Config& c) {
   b.flag("tags.refine_edges", g.refine_edges, "snap quad edges to the full-resolution gradient");
   b.integer("tags.tag_every_n_frames", c.vision.tag_every_n_frames, 1, 30, "frames",
             "run the tag detector on every Nth frame");
+  b.flag("tags.tag_full_size_decode", c.vision.tag_full_size_decode,
+         "frames whose tape is measured at half size (limits.reduce_tape_above_width_px): decode them again "
+         "at full size for the tags instead of running the tags on the half-size image with half the quad "
+         "decimation");
   b.num("tags.tag_pending_timeout_s", c.vision.tag_pending_timeout_s, 0.1, 60.0, "s",
         "a tag seen ahead and not seen again for this long is forgotten");
   b.num("tags.tag_pass_margin_m", c.vision.tag_pass_margin_m, -0.2, 0.5, "m",

@@ -35,9 +35,11 @@ TagDetector::~TagDetector() = default;
 TagDetector::TagDetector(TagDetector&&) noexcept = default;
 TagDetector& TagDetector::operator=(TagDetector&&) noexcept = default;
 
-std::vector<TagDetection> TagDetector::detect(const cv::Mat& gray) {
+std::vector<TagDetection> TagDetector::detect(const cv::Mat& gray, int reduced_by) {
   std::vector<TagDetection> out;
   if (!impl_ || gray.empty() || gray.type() != CV_8UC1) return out;
+  impl_->detector->quad_decimate =
+      static_cast<float>(std::max(1.0, params_.quad_decimate / static_cast<double>(std::max(1, reduced_by))));
   // libapriltag only reads the image; it needs a stride, which a cv::Mat provides.
   image_u8_t im{gray.cols, gray.rows, static_cast<int>(gray.step[0]), gray.data};
   zarray_t* dets = apriltag_detector_detect(impl_->detector, &im);

@@ -46,8 +46,11 @@ class TagDetector {
   TagDetector(const TagDetector&) = delete;
   TagDetector& operator=(const TagDetector&) = delete;
 
-  /// gray: CV_8UC1. Returns the accepted detections, sorted by id.
-  std::vector<TagDetection> detect(const cv::Mat& gray);
+  /// gray: CV_8UC1. Returns the accepted detections, sorted by id, in gray's pixels.
+  /// reduced_by: gray is the frame the parameters were tuned for, reduced by this factor
+  /// (1 or 2): the quad search then decimates by quad_decimate / reduced_by (at least 1),
+  /// so it searches the same grid.
+  std::vector<TagDetection> detect(const cv::Mat& gray, int reduced_by = 1);
 
  private:
   struct Impl;

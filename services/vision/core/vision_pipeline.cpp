@@ -114,15 +114,18 @@ Observation VisionPipeline::run(const FrameView& frame, const geometry::CameraMo
 
   const int every = std::max(1, config_.tag_every_n_frames);
   if (frames_ % static_cast<std::uint64_t>(every) == 0) {
-    // The tags want the full size when only the tape's image was reduced: a decode of their
-    // own (straight to gray), so the tape's image is the same kind on every frame.
+    // Only the tape's image reduced (limits.reduce_tape_above_width_px): the tags run on it
+    // with the quad search of the full size, or on a full-size gray decode of their own.
+    const bool tape_only_reduced = img.scale > 1 && !reduces(img.width_px, config_.limits, DecodeFor::kTags);
     DecodedFrame own;
     const DecodedFrame* src = &img;
     geometry::CameraModel tag_cam = cam;
-    if (img.scale > 1 && !reduces(img.width_px, config_.limits, DecodeFor::kTags)) {
+    int reduced_by = tape_only_reduced ? img.scale : 1;
+    if (tape_only_reduced && config_.tag_full_size_decode) {
       own = decode_frame(frame, config_.limits, &decoded_tags_, DecodeFor::kTags);
       if (own.ok) {  // (else a library fault: the tags take the tape's image)
         src = &own;
+        reduced_by = 1;
         tag_cam = geometry::reduced(cam_in, own.scale);
         tag_cam.width_px = own.gray.empty() ? own.bgr.cols : own.gray.cols;
         tag_cam.height_px = own.gray.empty() ? own.bgr.rows : own.gray.rows;
@@ -134,7 +137,7 @@ Observation VisionPipeline::run(const FrameView& frame, const geometry::CameraMo
       gray = &gray_;
     }
     obs.tags_run = true;
-    update_tags(tag_detector_.detect(*gray), tag_cam, h_m, tags,
+    update_tags(tag_detector_.detect(*gray, reduced_by), tag_cam, h_m, tags,
                 tape.status == ObservationStatus::kOk ? &tape : nullptr, t_ns, obs);
   }
   ++frames_;

@@ -68,9 +68,14 @@ struct VisionConfig {
   DecodeLimits limits;
   TapeParams tape;
   TagParams tags;
-  int tag_every_n_frames{3};   ///< run the tag detector on every Nth frame (10 Hz at 30 fps is plenty to pass
-                               ///< a tag), default 3, range 1..30
-  double min_confidence{0.4};  ///< below -> LOW_CONFIDENCE, default 0.4, range 0..1
+  int tag_every_n_frames{3};  ///< run the tag detector on every Nth frame (10 Hz at 30 fps is plenty to pass
+                              ///< a tag), default 3, range 1..30
+  /// Frames whose tape is measured at half size (limits.reduce_tape_above_width_px): true =
+  /// the tags get a full-size gray decode of their own; false (default) = they run on the
+  /// same half-size image with half the quad decimation (the same search grid), which finds
+  /// the same tags in bench_vision's frames and saves that decode (issue 13).
+  bool tag_full_size_decode{false};
+  double min_confidence{0.4};   ///< below -> LOW_CONFIDENCE, default 0.4, range 0..1
   double prior_timeout_s{0.5};  ///< direction prior usable this long, default 0.5, range 0..10, s
   double tag_pending_timeout_s{
       5.0};  ///< a tag seen ahead is forgotten after this long unseen, default 5, range 0.1..60, s

@@ -186,20 +186,17 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
     tape_half_ok +=
         tape_half.detect(halves[i], cam_half, 0.7, {}).status == vision::ObservationStatus::kOk ? 1 : 0;
   });
-  // The tags on the half-size image instead (quad_decimate 1: the same quad-search grid as
-  // decimate 2 on the full size): what a half-size-only pipeline would save, and what it finds.
+  // The tags as the core runs them on 640x480 frames: on the half-size image, with the quad
+  // search of the full size (detect(gray, 2): quad_decimate 1 there).
   std::vector<cv::Mat> half_grays;
   for (const cv::Mat& hb : halves) {
     cv::Mat g;
     cv::cvtColor(hb, g, cv::COLOR_BGR2GRAY);
     half_grays.push_back(g);
   }
-  vision::TagParams half_tag_params = cfg.tags;
-  half_tag_params.quad_decimate = 1;
-  vision::TagDetector half_tags(half_tag_params);
   std::size_t n_half_tags = 0;
   const Figures st_tags_half =
-      time_all(jpgs, repeats, [&](std::size_t i) { n_half_tags += half_tags.detect(half_grays[i]).size(); });
+      time_all(jpgs, repeats, [&](std::size_t i) { n_half_tags += tuned.detect(half_grays[i], 2).size(); });
   const Figures st_decode_gray = time_all(jpgs, repeats, [&](std::size_t i) {
     sink += static_cast<std::size_t>(cv::imdecode(jpgs[i], cv::IMREAD_GRAYSCALE).cols);
   });
@@ -289,7 +286,7 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
   row("  decode straight to gray (IMREAD_GRAYSCALE)", st_decode_gray);
   row("  decode at half size (IMREAD_REDUCED_COLOR_2)", st_decode_half);
   row("  tape detector on the half-size image", st_tape_half);
-  row("  (not used) tags on the half-size gray, decimate 1", st_tags_half);
+  row("  tags on the half-size gray (full-size grid)", st_tags_half);
   row("  BGR -> HSV_FULL (cvtColor)", st_hsv);
   row("  BGR -> HSV + hue/sat/val window (inRange)", st_range);
   row("  the same mask from the colour table (core)", st_table);
@@ -305,7 +302,7 @@ void run(const scenario::Scenario& sc, int w, int h, int n_frames, int repeats) 
       median(proc_ms), median(dec_ms), median(proc_ms) / median(dec_ms), mean(proc_ms), mean(dec_ms),
       mean(proc_ms) / mean(dec_ms));
   std::printf(
-      "  process() by frame kind, median: with tags (their own full-size gray decode) %.3f ms, between tags "
+      "  process() by frame kind, median: with tags %.3f ms, between tags "
       "%.3f ms\n",
       median(proc_tag_ms), median(proc_between_ms));
   std::printf("  colour table built once per window in %.1f ms\n", table_ms);

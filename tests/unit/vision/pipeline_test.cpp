@@ -155,14 +155,26 @@ TEST(PipelineTags, DetectorRunsEveryNthFrame) {
 }
 
 // Issue 13: the tape measured on the half-size decode of 640x480 frames (the default) is
-// as accurate as on the full size, and the tags, on their own full-size decode, are the same.
+// as accurate as on the full size, and the tags, on that half-size image with half the quad
+// decimation (the default) or on a full-size decode of their own, are the same.
 TEST(Pipeline, HalfSizeTapeImageIsAsAccurateAndTheTagsAreUnchanged) {
   const TaggedScene t = s_curve();
   VisionConfig full;
   full.limits.reduce_tape_above_width_px = 0;
   const Drive h = drive(t, VisionConfig{}, 0.4, 4.5);
   const Drive f = drive(t, full, 0.4, 4.5);
+  VisionConfig own_decode;
+  own_decode.tag_full_size_decode = true;  // the tags on a full-size decode of their own
+  const Drive o = drive(t, own_decode, 0.4, 4.5);
   ASSERT_EQ(h.obs.size(), f.obs.size());
+  ASSERT_EQ(o.obs.size(), f.obs.size());
+  int tags_seen = 0;
+  for (std::size_t i = 0; i < o.obs.size(); ++i) {
+    EXPECT_EQ(o.obs[i].tag_ids, f.obs[i].tag_ids) << i;
+    EXPECT_EQ(o.obs[i].e2_m, h.obs[i].e2_m) << i;  // the same tape image as the default
+    tags_seen += static_cast<int>(f.obs[i].tag_ids.size());
+  }
+  EXPECT_GT(tags_seen, 30);
   double ss_h = 0.0, ss_f = 0.0, ss3_h = 0.0, ss3_f = 0.0;
   int n = 0;
   for (std::size_t i = 0; i < h.obs.size(); ++i) {
