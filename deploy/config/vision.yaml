@@ -17,7 +17,7 @@ limits:
   max_bytes: 8388608  # [1024, 268435456] bytes; larger frames: BAD_FRAME (checked before decoding)
   allow_progressive: false  # true or false; accept progressive JPEGs (they cost many decoding passes)
   reduce_above_width_px: 960  # [0, 16384] px; frames wider than this are decoded and measured at half size; 0 = never
-  reduce_tape_above_width_px: 480  # [0, 16384] px; the tape of frames wider than this is measured on a half-size decode (the tag detector gets a full-size gray decode of its own); 0 = never
+  reduce_tape_above_width_px: 480  # [0, 16384] px; the tape of frames wider than this (and not wider than limits.reduce_above_width_px) is measured on a half-size decode, and the tags run on it too unless tags.tag_full_size_decode; 0 = never
 tape:
   colour:
     hue_center_deg: 0  # [0, 360] deg; hue of the tape (scenario colour; 0 = red); below 360

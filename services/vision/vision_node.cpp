@@ -61,8 +61,9 @@ void describe(config::Binder& b, Config& c) {
   b.integer("limits.reduce_above_width_px", l.reduce_above_width_px, 0, kMaxFramePx, "px",
             "frames wider than this are decoded and measured at half size; 0 = never");
   b.integer("limits.reduce_tape_above_width_px", l.reduce_tape_above_width_px, 0, kMaxFramePx, "px",
-            "the tape of frames wider than this is measured on a half-size decode (the tag detector "
-            "gets a full-size gray decode of its own); 0 = never");
+            "the tape of frames wider than this (and not wider than limits.reduce_above_width_px) is "
+            "measured on a half-size decode, and the tags run on it too unless tags.tag_full_size_decode; "
+            "0 = never");
 
   TapeColour& col = c.vision.tape.colour;
   b.num("tape.colour.hue_center_deg", col.hue_center_deg, 0.0, 360.0, "deg",

@@ -43,10 +43,10 @@ struct DecodeLimits {
   /// one does, and the tape still spans ~13 px. Default 960, 0 = never, px.
   int reduce_above_width_px{960};
   /// Issue 13: the tape of frames wider than this (and not wider than reduce_above_width_px)
-  /// is measured on a half-size decode; the tag detector gets a full-size grayscale decode of
-  /// its own on the frames it runs on (DecodeFor). At 640x480 the half-size colour decode
-  /// costs 0.6 of the full one, and the tape, measured on the colour between pixels, is as
-  /// accurate. Default 480, 0 = never, px.
+  /// is measured on a half-size decode (DecodeFor::kTape; the tags run on it too unless
+  /// VisionConfig::tag_full_size_decode). At 640x480 the half-size colour decode costs 0.6
+  /// of the full one, and the tape, measured on the colour between pixels, is as accurate.
+  /// Default 480, 0 = never, px.
   int reduce_tape_above_width_px{480};
 };
 
