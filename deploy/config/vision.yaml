@@ -17,6 +17,7 @@ limits:
   max_bytes: 8388608  # [1024, 268435456] bytes; larger frames: BAD_FRAME (checked before decoding)
   allow_progressive: false  # true or false; accept progressive JPEGs (they cost many decoding passes)
   reduce_above_width_px: 960  # [0, 16384] px; frames wider than this are decoded and measured at half size; 0 = never
+  reduce_tape_above_width_px: 480  # [0, 16384] px; the tape of frames wider than this (and not wider than limits.reduce_above_width_px) is measured on a half-size decode, and the tags run on it too unless tags.tag_full_size_decode; 0 = never
 tape:
   colour:
     hue_center_deg: 0  # [0, 360] deg; hue of the tape (scenario colour; 0 = red); below 360
@@ -44,6 +45,7 @@ tags:
   min_decision_margin: 20  # [0, 255] 1; weaker decodes are dropped
   refine_edges: true  # true or false; snap quad edges to the full-resolution gradient
   tag_every_n_frames: 3  # [1, 30] frames; run the tag detector on every Nth frame
+  tag_full_size_decode: false  # true or false; frames whose tape is measured at half size (limits.reduce_tape_above_width_px): decode them again at full size for the tags instead of running the tags on the half-size image with half the quad decimation
   tag_pending_timeout_s: 5  # [0.1, 60] s; a tag seen ahead and not seen again for this long is forgotten
   tag_pass_margin_m: 0  # [-0.2, 0.5] m; a tag counts as passed when its centre is this far ahead of the reference point or less
 pipeline:

@@ -60,6 +60,10 @@ void describe(config::Binder& b, Config& c) {
          "accept progressive JPEGs (they cost many decoding passes)");
   b.integer("limits.reduce_above_width_px", l.reduce_above_width_px, 0, kMaxFramePx, "px",
             "frames wider than this are decoded and measured at half size; 0 = never");
+  b.integer("limits.reduce_tape_above_width_px", l.reduce_tape_above_width_px, 0, kMaxFramePx, "px",
+            "the tape of frames wider than this (and not wider than limits.reduce_above_width_px) is "
+            "measured on a half-size decode, and the tags run on it too unless tags.tag_full_size_decode; "
+            "0 = never");
 
   TapeColour& col = c.vision.tape.colour;
   b.num("tape.colour.hue_center_deg", col.hue_center_deg, 0.0, 360.0, "deg",
@@ -103,6 +107,10 @@ void describe(config::Binder& b, Config& c) {
   b.flag("tags.refine_edges", g.refine_edges, "snap quad edges to the full-resolution gradient");
   b.integer("tags.tag_every_n_frames", c.vision.tag_every_n_frames, 1, 30, "frames",
             "run the tag detector on every Nth frame");
+  b.flag("tags.tag_full_size_decode", c.vision.tag_full_size_decode,
+         "frames whose tape is measured at half size (limits.reduce_tape_above_width_px): decode them again "
+         "at full size for the tags instead of running the tags on the half-size image with half the quad "
+         "decimation");
   b.num("tags.tag_pending_timeout_s", c.vision.tag_pending_timeout_s, 0.1, 60.0, "s",
         "a tag seen ahead and not seen again for this long is forgotten");
   b.num("tags.tag_pass_margin_m", c.vision.tag_pass_margin_m, -0.2, 0.5, "m",
