@@ -99,6 +99,9 @@ class DeadlineLoop {
   void done();
 
   double period_s() const { return period_s_; }
+  /// The deadline wait() sleeps to next, ns (for a caller's own sleep before it: wait()
+  /// then returns at once when it has passed).
+  int64_t next_deadline_ns() const { return next_ns_; }
   /// The period before the last wake-up, s; the nominal period at the first.
   double last_period_s() const { return last_period_s_ < 0.0 ? period_s_ : last_period_s_; }
   const CycleStats& stats() const { return stats_; }

@@ -20,10 +20,16 @@ cohelm_library(haptic_console_config
   SOURCES haptic_console_config.cpp
   PUBLIC_LIBS haptic_console_core cohelm_config cohelm_dds_config cohelm_stickmap_config cohelm_geometry opencv_core)
 
+# The loop thread's preparation and hybrid sleep (the node's loop and the bench's bare
+# sleeper share it): no DDS.
+cohelm_library(haptic_console_loop_thread
+  SOURCES loop_thread.cpp
+  PUBLIC_LIBS haptic_console_core cohelm_runtime
+  PRIVATE_LIBS fmt::fmt)
+
 # The node: threads, DDS I/O.
 cohelm_library(haptic_console_node
   SOURCES console_node.cpp console_loop.cpp console_log.cpp peer_watch.cpp guidance_gate.cpp trial_follower.cpp
-    loop_thread.cpp
-  PUBLIC_LIBS haptic_console_config haptic_console_devices haptic_console_display cohelm_runtime cohelm_dds)
+  PUBLIC_LIBS haptic_console_loop_thread haptic_console_config haptic_console_devices haptic_console_display cohelm_runtime cohelm_dds)
 
 cohelm_executable(haptic_console SOURCES main.cpp LIBS haptic_console_node)

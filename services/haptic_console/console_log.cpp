@@ -56,16 +56,7 @@ void log_device_events(spdlog::logger& log, SdlDevice& sdl, const SdlParams& p, 
 
 void log_loop_summary(spdlog::logger& log, const LoopTiming& timing, const SdlDevice* sdl, const SdlParams& p,
                       const DisplayWindow* display) {
-  const LoopTiming::Summary s = timing.summary();
-  log.info(
-      "haptic loop statistics: {} cycles at {:.3f} ms: period p50 {:.4f} ms p99 {:.4f} ms max {:.4f} ms min "
-      "{:.4f} "
-      "ms; wake-up lateness p50 {:.4f} ms p99 {:.4f} ms max {:.4f} ms; work p50 {:.4f} ms p99 {:.4f} ms max "
-      "{:.4f} "
-      "ms; {} overruns, {} periods over 1.5x",
-      s.cycles, s.nominal_ms, s.period_p50_ms, s.period_p99_ms, s.period_max_ms, s.period_min_ms,
-      s.late_p50_ms, s.late_p99_ms, s.late_max_ms, s.work_p50_ms, s.work_p99_ms, s.work_max_ms, s.overruns,
-      s.long_periods);
+  log.info("haptic loop statistics: {}", loop_summary_text(timing.summary()));
   if (sdl != nullptr) {
     const SdlTimings& t = sdl->timings();
     const auto polls = t.polls.load();

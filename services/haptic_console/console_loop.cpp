@@ -82,14 +82,25 @@ LoopOutbox ConsoleLoop::cycle(double t_s, double dt_s, const LoopInbox& in) {
 
 void ConsoleLoop::run(const std::atomic<bool>& stop, Latest<LoopInbox>& in, Latest<LoopOutbox>& out) {
   dev_.start();
+  // After the device's start, so that a device thread it starts (SDL) is moved off the loop's
+  // CPU with the rest of the process.
+  thread_opts_ = LoopThreadOptions{p_.nice, p_.lock_memory, p_.rt_priority, p_.slice_us, p_.cpu};
+  thread_res_ = prepare_loop_thread(thread_opts_);
+  LoopSleeper sleeper(p_.spin_us);
   started_.store(true, std::memory_order_release);
   clock_.restart();
+  const std::int64_t cpu0 = thread_cpu_ns();
+  const std::int64_t t0 = runtime::mono_ns();
   while (!stop.load(std::memory_order_relaxed)) {
+    sleeper.sleep_until(clock_.next_deadline_ns());  // wait() then returns at once
     const std::int64_t wake = clock_.wait();
     in.read();
     out.write(cycle(1e-9 * static_cast<double>(wake), clock_.last_period_s(), in.current()));
     clock_.done();
   }
+  const auto wall = static_cast<double>(std::max<std::int64_t>(1, runtime::mono_ns() - t0));
+  cpu_share_ = static_cast<double>(thread_cpu_ns() - cpu0) / wall;
+  spin_share_ = static_cast<double>(sleeper.spun_ns()) / wall;
   dev_.stop();
 }
 

@@ -2,10 +2,6 @@
 
 #include "common/runtime/burst.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-#include <sys/prctl.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -187,18 +183,8 @@ class ConsoleNode {
 
   void start_loop() {
     loop_thread_ = std::thread([this] {
-      // The default 50 us timer slack would make every wake-up that late; ask for none.
-      prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-      const LoopThreadResult prep = prepare_loop_thread(cfg_.loop.nice, cfg_.loop.lock_memory);
-      nice_errno_.store(prep.nice_errno);
-      mlock_errno_.store(prep.mlock_errno);
-      if (cfg_.loop.rt_priority > 0) {
-        sched_param sp{};
-        sp.sched_priority = cfg_.loop.rt_priority;
-        rt_rc_.store(pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp));
-      }
       try {
-        loop_.run(loop_stop_, inbox_box_, outbox_box_);
+        loop_.run(loop_stop_, inbox_box_, outbox_box_);  // prepares its thread (loop_thread.hpp)
       } catch (const std::exception& e) {
         loop_error_ = e.what();
         loop_state_.store(-1);
@@ -208,20 +194,38 @@ class ConsoleNode {
     });
   }
 
-  // What prepare_loop_thread() was denied: the loop runs on without it.
+  // How the loop thread was prepared, and what it was denied: the loop runs on without it.
   template <class Log>
   void log_loop_thread(Log& log) {
-    if (const int e = nice_errno_.load(); e != 0) {
+    const LoopThreadOptions& o = loop_.thread_options();
+    const LoopThreadResult& r = loop_.thread_result();
+    if (o.rt_priority > 0 && r.rt_errno != 0) {
+      log.warn("SCHED_FIFO priority {} for the haptic loop denied ({}); it runs with normal scheduling",
+               o.rt_priority, std::strerror(r.rt_errno));
+    } else if (o.rt_priority > 0) {
+      log.info("haptic loop thread runs SCHED_FIFO priority {}", o.rt_priority);
+    }
+    if (r.nice_errno != 0) {
       log.warn(
           "nice {} for the haptic loop thread denied ({}): it competes with every other thread as they do",
-          cfg_.loop.nice, std::strerror(e));
-    } else if (cfg_.loop.nice != 0) {
-      log.info("haptic loop thread nice {}", cfg_.loop.nice);
+          o.nice, std::strerror(r.nice_errno));
     }
-    if (const int e = mlock_errno_.load(); e != 0) {
+    if (r.mlock_errno != 0) {
       log.warn("mlockall for the haptic loop denied ({}): pages may be reclaimed and fault in the loop",
-               std::strerror(e));
+               std::strerror(r.mlock_errno));
     }
+    if (r.slice_errno != 0 || r.cpu_errno != 0 || r.slack_errno != 0 || r.others_failed > 0) {
+      LoopThreadResult rest = r;
+      rest.rt_errno = rest.nice_errno = rest.mlock_errno = 0;
+      log.warn("haptic loop thread: {}", loop_thread_denials(o, rest));
+    }
+    log.info(
+        "haptic loop thread: nice {}, slice {}, CPU {}{}, spin {} us, memory {}",
+        o.rt_priority > 0 && r.rt_errno == 0 ? 0 : o.nice,
+        o.slice_us > 0 ? std::to_string(o.slice_us) + " us" : std::string("default"),
+        o.cpu >= 0 ? std::to_string(o.cpu) : std::string("any"),
+        o.cpu >= 0 ? " (" + std::to_string(r.others_moved) + " other threads moved off it)" : std::string(),
+        cfg_.loop.spin_us, o.lock_memory && r.mlock_errno == 0 ? "locked" : "not locked");
   }
 
   void join_loop() {
@@ -236,13 +240,6 @@ class ConsoleNode {
         "button",
         cfg_.device, sim_ != nullptr ? (" (hand " + cfg_.hand + ")") : std::string(), cfg_.loop.rate_hz,
         cfg_.publish_rate_hz, mode_request_name(mode_of(cfg_.default_mode)));
-    const int rc = rt_rc_.load();
-    if (cfg_.loop.rt_priority > 0 && rc != 0) {
-      log.warn("SCHED_FIFO priority {} for the haptic loop denied ({}); it runs with normal scheduling",
-               cfg_.loop.rt_priority, std::strerror(rc));
-    } else if (cfg_.loop.rt_priority > 0) {
-      log.info("haptic loop thread runs SCHED_FIFO priority {}", cfg_.loop.rt_priority);
-    }
     log_loop_thread(log);
     if (sim_ != nullptr && sim_->params().operator_enabled) {
       log.info(
@@ -436,7 +433,11 @@ class ConsoleNode {
         o.window_period_max_ms, o.window_work_max_ms, o.overruns);
   }
 
-  void log_summary() { log_loop_summary(ctx_.log(), loop_.timing(), sdl_, cfg_.sdl, display_.get()); }
+  void log_summary() {
+    log_loop_summary(ctx_.log(), loop_.timing(), sdl_, cfg_.sdl, display_.get());
+    ctx_.log().info("haptic loop thread CPU {:.1f} % of one CPU (spinning {:.1f} %)",
+                    100.0 * loop_.cpu_share(), 100.0 * loop_.spin_share());
+  }
 
   runtime::Context& ctx_;
   const Config& cfg_;
@@ -463,10 +464,7 @@ class ConsoleNode {
   std::thread loop_thread_;
   std::atomic<bool> loop_stop_{false};
   std::atomic<int> loop_state_{0};  // 0 starting, 1 running, 2 stopped, -1 failed
-  std::atomic<int> rt_rc_{0};
-  std::atomic<int> nice_errno_{0};  // prepare_loop_thread(): 0 or the errno
-  std::atomic<int> mlock_errno_{0};
-  std::string loop_error_;  // set before loop_state_ = -1
+  std::string loop_error_;          // set before loop_state_ = -1
 
   TrialFollower trials_{cfg_, sim_, ctx_.log()};  // after device_: make_device() sets sim_
 

@@ -29,6 +29,7 @@
 #include "services/haptic_console/devices/device.hpp"
 #include "services/haptic_console/devices/mailbox.hpp"
 #include "services/haptic_console/haptic_console_config.hpp"
+#include "services/haptic_console/loop_thread.hpp"
 
 namespace cohelm::haptic_console {
 
@@ -89,6 +90,13 @@ class ConsoleLoop {
   const LoopTiming& timing() const { return timing_; }
   /// Any thread: the device has started and the loop runs.
   bool started() const { return started_.load(std::memory_order_acquire); }
+  /// What the loop thread's preparation (loop_thread.hpp) got; valid once started().
+  const LoopThreadOptions& thread_options() const { return thread_opts_; }
+  const LoopThreadResult& thread_result() const { return thread_res_; }
+  /// The loop thread's CPU time over the run, share of one CPU, and the part of it spent
+  /// spinning (loop.spin_us); valid after run() returned.
+  double cpu_share() const { return cpu_share_; }
+  double spin_share() const { return spin_share_; }
 
  private:
   Device& dev_;
@@ -100,6 +108,10 @@ class ConsoleLoop {
   std::uint32_t toggles_seen_{0};
   std::uint64_t cycles_{0};
   std::atomic<bool> started_{false};
+  LoopThreadOptions thread_opts_;
+  LoopThreadResult thread_res_;
+  double cpu_share_{0.0};
+  double spin_share_{0.0};
 };
 
 /// Runs the node until ctx is stopping; returns the exit status.

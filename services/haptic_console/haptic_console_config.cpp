@@ -31,6 +31,15 @@ void describe(config::Binder& b, Config& c) {
   b.flag(
       "loop.lock_memory", c.loop.lock_memory,
       "mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) before the loop starts: no page faults from reclaim");
+  b.integer("loop.slice_us", c.loop.slice_us, 0, 100000, "us",
+            "scheduler slice the loop thread asks for under normal scheduling (Linux >= 6.12 EEVDF: a "
+            "shorter slice preempts on wake-up); 0: the kernel's default");
+  b.integer("loop.cpu", c.loop.cpu, -1, 1023, "1",
+            "CPU the loop thread runs on alone, the process's other threads on the other CPUs; -1: no "
+            "placement");
+  b.integer("loop.spin_us", c.loop.spin_us, 0, 500, "us",
+            "hybrid sleep: wake this long before each deadline and spin to it (costs about this share of "
+            "one CPU per period); 0: plain absolute sleep");
   b.num("loop.status_timeout_s", c.loop.status_timeout_s, 0.05, 10.0, "s",
         "control/status older than this counts as no assistance for the simulated operator");
   b.num("loop.vehicle_state_timeout_s", c.loop.vehicle_state_timeout_s, 0.1, 10.0, "s",

@@ -37,6 +37,16 @@ struct LoopParams {
   /// mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) before the loop starts; default true.
   /// Denied (RLIMIT_MEMLOCK): a warning, and the loop runs unlocked.
   bool lock_memory{true};
+  /// Scheduler slice the loop thread asks for under normal scheduling (sched_setattr's
+  /// sched_runtime for SCHED_OTHER, Linux >= 6.12: a shorter slice preempts on wake-up);
+  /// range [0, 100000], us, 0 = the kernel's default; the kernel clamps to [100, 100000].
+  int slice_us{0};
+  /// CPU the loop thread runs on alone (the process's other threads move to the other
+  /// CPUs); range [-1, 1023], -1 = no placement.
+  int cpu{-1};
+  /// Hybrid sleep: wake this long before each deadline and spin to it; range [0, 500], us,
+  /// 0 = a plain absolute sleep. Costs about spin_us / period of one CPU.
+  int spin_us{0};
   /// control/status older than this counts as "no assistance" for the simulated operator;
   /// default 0.5, range [0.05, 10], s (control publishes at 50 Hz).
   double status_timeout_s{0.5};

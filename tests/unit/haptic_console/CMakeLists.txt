@@ -9,6 +9,7 @@ cohelm_test(unit_haptic_console
     guidance_map_test.cpp
     trial_setup_test.cpp
     pilot_actions_test.cpp
+    hybrid_sleep_test.cpp
   LIBS haptic_console_core)
 
 # The node's devices and loop (SDL through its virtual joystick, headless) and the display.
