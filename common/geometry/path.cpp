@@ -113,32 +113,35 @@ Projection Path::project_window(Vec2 p, double s_lo, double s_hi) const {
 }
 
 Projection Path::project(Vec2 p, std::optional<double> s_hint, double tie_m) const {
-  Projection best;
-  best.distance_m = std::numeric_limits<double>::infinity();
-  std::vector<Projection> candidates;
-  candidates.reserve(segments_.size());
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
+  // No allocation (the haptic console's 1 kHz loop projects through the simulated operator):
+  // the candidates are computed again in a second pass instead of being kept.
+  const auto candidate = [&](std::size_t i) {
     const Segment& sg = segments_[i];
     const Local loc = closest_on_segment(sg, p);
-    Projection c{sg.s0_m + loc.t, sg.pose_at(loc.t), sg.curvature_1_m, loc.dist, i};
-    candidates.push_back(c);
+    return Projection{sg.s0_m + loc.t, sg.pose_at(loc.t), sg.curvature_1_m, loc.dist, i};
+  };
+  Projection best;
+  best.distance_m = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    const Projection c = candidate(i);
     if (c.distance_m < best.distance_m) best = c;
   }
-  if (s_hint && !candidates.empty()) {
+  if (s_hint && !segments_.empty()) {
     // Among near-ties prefer continuity with the previous arc length, so that the
     // reference does not jump between two legs of the path that are about as close.
     // Only another LEG counts: a candidate close to the best in s is the same stretch of
     // path (e.g. the clamped end of the previous segment at a joint), and preferring it
     // would freeze s at the joint.
     const double same_leg_m = std::max(4.0 * tie_m, 0.2);
-    const Projection* pick = &best;
-    for (const Projection& c : candidates) {
+    Projection pick = best;
+    for (std::size_t i = 0; i < segments_.size(); ++i) {
+      const Projection c = candidate(i);
       if (c.distance_m <= best.distance_m + tie_m && std::abs(c.s_m - best.s_m) > same_leg_m &&
-          std::abs(c.s_m - *s_hint) < std::abs(pick->s_m - *s_hint)) {
-        pick = &c;
+          std::abs(c.s_m - *s_hint) < std::abs(pick.s_m - *s_hint)) {
+        pick = c;
       }
     }
-    best = *pick;
+    best = pick;
   }
   return best;
 }

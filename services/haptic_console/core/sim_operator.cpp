@@ -104,6 +104,8 @@ SimOperator::SimOperator(const OperatorParams& p, OperatorWorld world, const Yaw
                 "must be at most view_behind_m when reversing");
   }
   target_done_.assign(world_.targets.size(), 0);
+  // One recognition per target at most (target_done_): room for all, so step() never allocates.
+  recognitions_.reserve(world_.targets.size());
   delay_s_ = p.reaction_delay_s;
 }
 

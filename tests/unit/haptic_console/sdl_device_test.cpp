@@ -468,6 +468,48 @@ TEST(ConsoleLoop, ACycleAllocatesNothingWithTheSdlOrTheHandlessSimDevice) {
   }
 }
 
+// The bench's and the demo's device: the simulated operator steering a kinematic vehicle
+// along a 20 m straight with a target every metre (glances, judgements, the delay line).
+TEST(ConsoleLoop, ACycleAllocatesNothingWithTheSimulatedOperatorSteering) {
+  SimDevice dev(ConsoleParams{}, SimDeviceParams{});
+  OperatorWorld w;
+  w.path = geometry::Path({}, {{20.0, 0.0}});
+  for (int i = 1; i < 20; ++i) w.targets.push_back({{static_cast<double>(i), 0.4}, 0.08, 3});
+  dev.offer(std::make_unique<SimParticipant>(SimParticipant{SimOperator({}, w, YawMap{}, SpeedMap{}), 1}));
+  ConsoleLoop loop(dev, LoopParams{});
+  dev.start();
+  const YawMap h;
+  geometry::Pose2 q{0.0, 0.02, 0.0};
+  LoopInbox in;
+  in.status = StatusSample{0.0, ControlMode::kManual, false, AssistReason::kActive};
+  LoopOutbox o;
+  double t = 0.0;
+  std::uint32_t judged = 0;
+  const auto drive = [&](int cycles) {
+    for (int i = 0; i < cycles; ++i) {
+      t += 1e-3;
+      in.truth = TruthSample{t, q, {o.dev.speed_m_s, 0.0}, h.omega(o.dev.phi_y_rad)};
+      in.status->received_s = t;
+      o = loop.cycle(t, 1e-3, in);
+      q.x += 1e-3 * o.dev.speed_m_s * std::cos(q.theta);
+      q.y += 1e-3 * o.dev.speed_m_s * std::sin(q.theta);
+      q.theta += 1e-3 * h.omega(o.dev.phi_y_rad);
+    }
+  };
+  drive(2000);  // warm-up: the participant adopted, the first percepts
+  dev.collect();
+  g_allocs = 0;
+  g_count_allocs = true;
+  drive(30000);  // 30 s of steering: several targets seen and judged
+  g_count_allocs = false;
+  EXPECT_EQ(g_allocs.load(), 0) << "allocations in 30000 cycles with the operator";
+  RecognitionEvent e;
+  while (dev.pop_recognition(e)) ++judged;
+  EXPECT_GT(q.x, 2.0) << "the operator drove";
+  EXPECT_GE(judged, 1U) << "... and judged targets on the way";
+  dev.stop();
+}
+
 TEST(ConsoleLoop, TheHandlessSimStickSettlesAtTheGuidanceAndCentresWhenItGoesStale) {
   SimDeviceParams sp;
   sp.operator_enabled = false;
