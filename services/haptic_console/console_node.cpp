@@ -1,5 +1,7 @@
 #include "services/haptic_console/console_node.hpp"
 
+#include <pthread.h>
+
 #include "common/runtime/burst.hpp"
 
 #include <algorithm>
@@ -183,6 +185,7 @@ class ConsoleNode {
 
   void start_loop() {
     loop_thread_ = std::thread([this] {
+      pthread_setname_np(pthread_self(), kLoopThreadName);  // for top -H, perf and the tests
       try {
         loop_.run(loop_stop_, inbox_box_, outbox_box_);  // prepares its thread (loop_thread.hpp)
       } catch (const std::exception& e) {
@@ -219,13 +222,13 @@ class ConsoleNode {
       rest.rt_errno = rest.nice_errno = rest.mlock_errno = 0;
       log.warn("haptic loop thread: {}", loop_thread_denials(o, rest));
     }
-    log.info(
-        "haptic loop thread: nice {}, slice {}, CPU {}{}, spin {} us, memory {}",
-        o.rt_priority > 0 && r.rt_errno == 0 ? 0 : o.nice,
-        o.slice_us > 0 ? std::to_string(o.slice_us) + " us" : std::string("default"),
-        o.cpu >= 0 ? std::to_string(o.cpu) : std::string("any"),
-        o.cpu >= 0 ? " (" + std::to_string(r.others_moved) + " other threads moved off it)" : std::string(),
-        cfg_.loop.spin_us, o.lock_memory && r.mlock_errno == 0 ? "locked" : "not locked");
+    const bool placed = o.cpu >= 0 && r.cpu_errno == 0;
+    log.info("haptic loop thread: nice {}, slice {}, CPU {}{}, spin {} us, memory {}",
+             o.rt_priority > 0 && r.rt_errno == 0 ? 0 : o.nice,
+             o.slice_us > 0 ? std::to_string(o.slice_us) + " us" : std::string("default"),
+             placed ? std::to_string(o.cpu) : std::string("any"),
+             placed ? " (" + std::to_string(r.others_moved) + " other threads moved off it)" : std::string(),
+             cfg_.loop.spin_us, o.lock_memory && r.mlock_errno == 0 ? "locked" : "not locked");
   }
 
   void join_loop() {

@@ -74,13 +74,18 @@ LoopThreadResult prepare_loop_thread(const LoopThreadOptions& o) {
   LoopThreadResult r;
   if (prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL) != 0) r.slack_errno = errno;
   if (o.cpu >= 0) {
-    if (o.cpu >= CPU_SETSIZE) {
-      r.cpu_errno = EINVAL;
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    const auto cpu = static_cast<std::size_t>(o.cpu);
+    if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) {
+      r.cpu_errno = errno;
+    } else if (o.cpu >= CPU_SETSIZE || !CPU_ISSET(cpu, &allowed)) {
+      r.cpu_errno = EINVAL;  // not a CPU this process may use: no placement at all
     } else {
       move_others_off(o.cpu, r);
       cpu_set_t mine;
       CPU_ZERO(&mine);
-      CPU_SET(static_cast<std::size_t>(o.cpu), &mine);
+      CPU_SET(cpu, &mine);
       if (sched_setaffinity(0, sizeof mine, &mine) != 0) r.cpu_errno = errno;
     }
   }

@@ -34,6 +34,8 @@
 namespace cohelm::haptic_console {
 
 inline constexpr std::size_t kStackPrefaultBytes = 256 * 1024;
+/// The loop thread's name (pthread_setname_np; /proc/PID/task/TID/comm).
+inline constexpr const char* kLoopThreadName = "haptic-loop";
 
 struct LoopThreadOptions {
   int nice{0};              ///< -20..19; 0: leave it

@@ -8,6 +8,8 @@
 //                [slice_us=U] [cpu=C] [spin_us=U]        (the console's loop.* keys)
 // Prints one line, "bare sleeper statistics: <as the console's loop statistics>; thread CPU
 // x % of one CPU", and exits 0; 2 on a bad argument.
+#include <pthread.h>
+
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -75,6 +77,7 @@ int main(int argc, char** argv) {
   std::string denied;
   double cpu_share = 0.0, spin_share = 0.0;
   std::thread th([&] {
+    pthread_setname_np(pthread_self(), "bare-sleeper");
     denied = hc::loop_thread_denials(lo, hc::prepare_loop_thread(lo));
     hc::LoopSleeper sleeper(static_cast<int>(spin));
     rt::DeadlineLoop clock(static_cast<double>(rate), &timing);
