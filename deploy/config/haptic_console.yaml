@@ -13,7 +13,7 @@ loop:
   rt_priority: 80  # [0, 99] 1; SCHED_FIFO priority of the loop thread; 0: normal scheduling (needs CAP_SYS_NICE when > 0)
   nice: -10  # [-20, 19] 1; nice value of the loop thread under normal scheduling; 0: unchanged (below 0 needs CAP_SYS_NICE)
   lock_memory: true  # true or false; mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) before the loop starts: no page faults from reclaim
-  slice_us: 0  # [0, 100000] us; scheduler slice the loop thread asks for under normal scheduling (Linux >= 6.12 EEVDF: a shorter slice preempts on wake-up); 0: the kernel's default
+  slice_us: 100  # [0, 100000] us; scheduler slice the loop thread asks for under normal scheduling (Linux >= 6.12 EEVDF: a shorter slice preempts on wake-up); 0: the kernel's default
   cpu: -1  # [-1, 1023] 1; CPU the loop thread runs on alone, the process's other threads on the other CPUs; -1: no placement
   spin_us: 0  # [0, 500] us; hybrid sleep: wake this long before each deadline and spin to it (costs about this share of one CPU per period); 0: plain absolute sleep
   status_timeout_s: 0.5  # [0.05, 10] s; control/status older than this counts as no assistance for the simulated operator

@@ -40,7 +40,7 @@ struct LoopParams {
   /// Scheduler slice the loop thread asks for under normal scheduling (sched_setattr's
   /// sched_runtime for SCHED_OTHER, Linux >= 6.12: a shorter slice preempts on wake-up);
   /// range [0, 100000], us, 0 = the kernel's default; the kernel clamps to [100, 100000].
-  int slice_us{0};
+  int slice_us{100};
   /// CPU the loop thread runs on alone (the process's other threads move to the other
   /// CPUs); range [-1, 1023], -1 = no placement.
   int cpu{-1};

@@ -5,7 +5,7 @@
 // console under the same load it shows what this machine's scheduler and timers allow at
 // all: the console's loop can be no better.
 //   bare_sleeper [seconds=S] [rate_hz=R] [nice=N] [lock_memory=true|false] [rt_priority=P]
-//                [slice_us=U] [cpu=C] [spin_us=U]        (the console's loop.* keys)
+//                [slice_us=U] [cpu=C] [spin_us=U]        (the console's loop.* keys) [relative=true]
 // Prints one line, "bare sleeper statistics: <as the console's loop statistics>; thread CPU
 // x % of one CPU", and exits 0; 2 on a bad argument.
 #include <pthread.h>
@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <thread>
 
@@ -39,18 +40,20 @@ bool parse_int(const char* s, long lo, long hi, long& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  long seconds = 10, rate = 1000, nice = 0, lock = 0, rt_prio = 0, slice = 0, cpu = -1, spin = 0;
+  long seconds = 10, rate = 1000, nice = 0, lock = 0, rt_prio = 0, slice = 0, cpu = -1, spin = 0,
+       relative = 0;
   struct Opt {
     const char* name;
     long* v;
     long lo, hi;
   };
   // The console's loop.* keys and ranges (haptic_console_config.cpp), so run.sh hands both
-  // the same set-up; lock_memory takes true / false.
-  const Opt opts[] = {{"seconds", &seconds, 1, 3600},   {"rate_hz", &rate, 100, 4000},
-                      {"nice", &nice, -20, 19},         {"lock_memory", &lock, 0, 1},
-                      {"rt_priority", &rt_prio, 0, 99}, {"slice_us", &slice, 0, 100000},
-                      {"cpu", &cpu, -1, 1023},          {"spin_us", &spin, 0, 500}};
+  // the same set-up; lock_memory takes true / false. relative=true (the floor's only key of
+  // its own): sleep with a relative clock_nanosleep of deadline - now instead, for comparison.
+  const Opt opts[] = {
+      {"seconds", &seconds, 1, 3600}, {"rate_hz", &rate, 100, 4000},    {"nice", &nice, -20, 19},
+      {"lock_memory", &lock, 0, 1},   {"rt_priority", &rt_prio, 0, 99}, {"slice_us", &slice, 0, 100000},
+      {"cpu", &cpu, -1, 1023},        {"spin_us", &spin, 0, 500},       {"relative", &relative, 0, 1}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto eq = arg.find('=');
@@ -85,7 +88,16 @@ int main(int argc, char** argv) {
     const std::int64_t cpu0 = hc::thread_cpu_ns();
     const std::int64_t t0 = rt::mono_ns();
     while (rt::mono_ns() < end) {
-      sleeper.sleep_until(clock.next_deadline_ns());
+      if (relative != 0) {
+        const std::int64_t left = clock.next_deadline_ns() - rt::mono_ns();
+        if (left > 0) {
+          const timespec ts{static_cast<time_t>(left / 1'000'000'000),
+                            static_cast<long>(left % 1'000'000'000)};
+          clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);
+        }
+      } else {
+        sleeper.sleep_until(clock.next_deadline_ns());
+      }
       clock.wait();
       clock.done();
     }

@@ -10,6 +10,9 @@
 # the ratios console / floor. On a VM the floor's max is the host's stalls plus the
 # scheduler's: a console max means something only beside it.
 #   tests/bench/haptic/run.sh [BIN_DIR] [SECONDS]
+# env: HAPTIC_SERVICES (the services beside the console, default "vehicle_io vision control"),
+# HAPTIC_DEFAULTS (the loop.* keys of the "normal scheduling" row, default the deploy file's),
+# HAPTIC_VARIANTS (extra rows, see below), HAPTIC_DISPLAY=0 (no display row), COHELM_DOMAIN.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/../../.." && pwd)"
 BIN="${1:-$ROOT/build/bin}"
@@ -28,7 +31,8 @@ cleanup() {
 trap cleanup EXIT
 
 running=()
-for s in vehicle_io vision control; do
+# HAPTIC_SERVICES: which services run beside the console (default all three; "" none).
+for s in ${HAPTIC_SERVICES-vehicle_io vision control}; do
   if [ -x "$BIN/$s" ]; then
     "$BIN/$s" >"$LOGS/$s.log" 2>&1 &
     pids+=($!)
@@ -114,7 +118,7 @@ measure() {
 # defaults (deploy/config/haptic_console.yaml, less its SCHED_FIFO), then SCHED_FIFO.
 UNPREPARED=(rt_priority=0 nice=0 lock_memory=false slice_us=0 cpu=-1 spin_us=0)
 LAST_STOP=(rt_priority=0 nice=-10 lock_memory=true slice_us=0 cpu=-1 spin_us=0)
-DEFAULTS=(rt_priority=0 ${HAPTIC_DEFAULTS:-nice=-10 lock_memory=true slice_us=0 cpu=-1 spin_us=0})
+DEFAULTS=(rt_priority=0 ${HAPTIC_DEFAULTS:-nice=-10 lock_memory=true slice_us=100 cpu=-1 spin_us=0})
 measure "normal, unprepared  " "${UNPREPARED[@]}"
 measure "normal, last stop's " "${LAST_STOP[@]}"
 measure "normal scheduling   " "${DEFAULTS[@]}"
@@ -130,7 +134,9 @@ measure "SCHED_FIFO prio 80  " "${DEFAULTS[@]/rt_priority=0/rt_priority=80}"
 
 # The same with the operator display at its full rate (30 Hz, HUD on) on an X server of its
 # own: the display draws on its own thread, so the loop's figures should match the first run.
-if command -v Xvfb >/dev/null 2>&1; then
+if [ "${HAPTIC_DISPLAY:-1}" = 0 ]; then
+  echo "display run skipped: HAPTIC_DISPLAY=0"
+elif command -v Xvfb >/dev/null 2>&1; then
   n=150
   while [ -e "/tmp/.X11-unix/X$n" ] || [ -e "/tmp/.X$n-lock" ]; do n=$((n + 1)); done
   Xvfb ":$n" -screen 0 1280x1024x24 -nolisten tcp >/dev/null 2>&1 &

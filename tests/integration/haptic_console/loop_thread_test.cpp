@@ -141,7 +141,7 @@ TEST(HapticLoopThread, ACpuThatIsNotThereIsAWarningAndTheLoopRunsAnyway) {
   ASSERT_TRUE(console->wait_for(R"(haptic loop thread: CPU 1023 denied \(Invalid argument\))",
                                 std::chrono::seconds(5)))
       << console->output();
-  EXPECT_TRUE(console->wait_for(R"(haptic loop thread: nice -10, slice default, CPU any, spin 0 us)",
+  EXPECT_TRUE(console->wait_for(R"(haptic loop thread: nice -10, slice 100 us, CPU any, spin 0 us)",
                                 std::chrono::seconds(5)));
   dds::Participant pp(dds::resolve_domain(std::nullopt));
   ConsoleBus bus(pp);
