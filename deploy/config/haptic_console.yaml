@@ -150,6 +150,7 @@ display:
   window_name: "cohelm haptic console"  # any text; window title
   hud: true  # true or false; draw the HUD (heading, depth, battery, armed, modes, failsafe banner, links, video, recording, assistance, guidance target on the yaw scale) over the video
   fullscreen: false  # true or false; ask the window manager for a full-screen window; HighGUI stretches the drawing to it, aspect kept
+  nice: 0  # [0, 19] 1; nice value of the display thread and the OpenCV threads it starts (yields the CPU to the loop); 0: unchanged
 hud:
   battery_warn_v: 14.8  # [0, 60] V; battery below this is shown as a warning
   battery_alarm_v: 14  # [0, 60] V; battery below this is an alarm and a banner; at most hud.battery_warn_v

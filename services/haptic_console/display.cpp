@@ -1,6 +1,8 @@
 #include "services/haptic_console/display.hpp"
 
+#include <sys/resource.h>
 #include <sys/socket.h>
+#include <sys/syscall.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -426,6 +428,8 @@ void DisplayWindow::stop() {
 }
 
 void DisplayWindow::main() {
+  // Raising one's own nice value is never refused; the threads OpenCV starts from here inherit it.
+  if (p_.nice != 0) setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), p_.nice);
   try {
     DisplayParams p = p_;
     if (p_.fullscreen) {

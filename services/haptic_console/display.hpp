@@ -55,6 +55,10 @@ struct DisplayParams {
   /// Full-screen window: asks the window manager for full screen and lets HighGUI stretch
   /// the drawing (at scale) to it, aspect kept; default false.
   bool fullscreen{false};
+  /// Nice value of the display thread (and of the OpenCV worker threads it starts), so that
+  /// drawing yields the CPU to the 1 kHz loop and the DDS threads; default 0 (unchanged),
+  /// range [0, 19].
+  int nice{0};
   /// Thresholds of the HUD's levels (hud.* keys; stale_s is display.stale_s).
   HudParams hud_params{};
 };

@@ -248,6 +248,10 @@ void describe(config::Binder& b, Config& c) {
          "recording, assistance, guidance target on the yaw scale) over the video");
   b.flag("display.fullscreen", w.fullscreen,
          "ask the window manager for a full-screen window; HighGUI stretches the drawing to it, aspect kept");
+  b.integer(
+      "display.nice", w.nice, 0, 19, "1",
+      "nice value of the display thread and the OpenCV threads it starts (yields the CPU to the loop); 0: "
+      "unchanged");
   HudParams& hp = w.hud_params;
   b.num("hud.battery_warn_v", hp.battery_warn_v, 0.0, 60.0, "V", "battery below this is shown as a warning");
   b.num("hud.battery_alarm_v", hp.battery_alarm_v, 0.0, 60.0, "V",

@@ -142,7 +142,8 @@ elif command -v Xvfb >/dev/null 2>&1; then
   Xvfb ":$n" -screen 0 1280x1024x24 -nolisten tcp >/dev/null 2>&1 &
   pids+=($!)
   for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X$n" ] && break; sleep 0.1; done
-  CONSOLE_EXTRA="--display --set display.rate_hz=30" DISPLAY=":$n" measure "display 30 Hz + HUD " "${DEFAULTS[@]}"
+  CONSOLE_EXTRA="--display --set display.rate_hz=30 ${HAPTIC_DISPLAY_EXTRA:-}" DISPLAY=":$n" \
+    measure "display 30 Hz + HUD " "${DEFAULTS[@]}"
   drawn=$(grep -o "display: [0-9]* frames drawn, [0-9]* decode errors, longest draw [0-9.]* ms" "$LOGS/console.log" || true)
   if [ -n "$drawn" ]; then
     frames=$(echo "$drawn" | awk '{print $2}')
