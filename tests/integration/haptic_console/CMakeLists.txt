@@ -21,5 +21,6 @@ cohelm_test(it_haptic_console_fullscreen SOURCES fullscreen_test.cpp
   LIBS haptic_console_it_bus haptic_console_display opencv_imgproc opencv_imgcodecs DOMAIN 43 TIMEOUT 120)
 add_dependencies(it_haptic_console_fullscreen haptic_console)
 # The loop thread's set-up read back from /proc, and the bench's floor (bare_sleeper).
-cohelm_test(it_haptic_console_loop_thread SOURCES loop_thread_test.cpp LIBS haptic_console_it_bus DOMAIN 44 TIMEOUT 120)
+cohelm_test(it_haptic_console_loop_thread SOURCES loop_thread_test.cpp
+  LIBS haptic_console_it_bus haptic_console_display opencv_imgproc opencv_imgcodecs DOMAIN 44 TIMEOUT 120)
 add_dependencies(it_haptic_console_loop_thread haptic_console bare_sleeper)

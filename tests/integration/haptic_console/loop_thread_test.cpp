@@ -1,7 +1,8 @@
 // The 1 kHz loop thread's set-up (loop_thread.hpp) in the real haptic_console process, read
 // back from the kernel (/proc/PID/task/TID): its CPU alone, the other threads off it, its
 // nice value and scheduler slice, the hybrid sleep's spinning in the shutdown summary; a
-// CPU that is not there is a warning, not a failure; an out-of-range key is refused. And the
+// CPU that is not there is a warning, not a failure; an out-of-range key is refused; the
+// display thread's display.nice (under Xvfb). And the
 // bench's floor, bare_sleeper: it runs the same set-up and prints its statistics line.
 #include <gtest/gtest.h>
 #include <sched.h>
@@ -14,6 +15,7 @@
 #include <sstream>
 
 #include "tests/integration/haptic_console/console_bus.hpp"
+#include "tests/integration/haptic_console/xvfb.hpp"
 
 using namespace cohelm;
 using namespace cohelm::testing;
@@ -182,4 +184,32 @@ TEST(HapticLoopThread, TheBenchsFloorRunsTheSameSetUpAndPrintsItsStatistics) {
   Process bad("bare_sleeper", {bin("bare_sleeper"), "spin_us=900"});
   EXPECT_EQ(bad.wait_exit(std::chrono::seconds(10)), 2);
   EXPECT_NE(bad.output().find("spin_us=900"), std::string::npos) << bad.output();
+}
+
+TEST(HapticLoopThread, TheDisplayThreadRunsAtItsNiceAndTheLoopAtItsOwn) {
+  Xvfb x;
+  ASSERT_TRUE(x.proc) << "could not start Xvfb";
+  auto console = start_console({"--hand", "none", "--display", "--set", "display.rate_hz=15", "--set",
+                                "display.nice=7", "--set", "loop.rt_priority=0", "--set", "loop.nice=-10"},
+                               {"DISPLAY=" + x.display});
+  ASSERT_TRUE(console);
+  ASSERT_TRUE(console->wait_for("display window", std::chrono::seconds(10))) << console->output();
+  // prio = 120 + nice: the display thread (and OpenCV's threads it started) 127, the loop 110,
+  // the rest (main, DDS) 120.
+  int at7 = 0, loops = 0;
+  for (int i = 0; i < 50 && at7 == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    at7 = loops = 0;
+    for (const ThreadInfo& t : threads_of(console->pid())) {
+      if (t.prio == 127) ++at7;
+      if (t.comm == "haptic-loop") {
+        ++loops;
+        EXPECT_EQ(t.prio, 110);
+      }
+    }
+  }
+  EXPECT_GE(at7, 1) << "the display thread at nice 7";
+  EXPECT_EQ(loops, 1);
+  console->signal(SIGINT);
+  EXPECT_EQ(console->wait_exit(std::chrono::seconds(10)), 0) << console->output();
 }
