@@ -4,8 +4,8 @@
 //     streams, DO_SET_MODE ALT_HOLD (the fake ignores the first one: we must retry with
 //     confirmation 1), ARM; vehicle/state shows armed, mode 2, link_ok, depth and battery
 //     from the fake's telemetry;
-//  B. control/command -> MANUAL_CONTROL values (the feed-forward, computed here
-//     independently from the README's equations), rate >= 45 Hz, target 1;
+//  B. control/command -> MANUAL_CONTROL values (the feed-forward in its steady state,
+//     computed here independently from the README's equations), rate >= 45 Hz, target 1;
 //  C. garbage, a corrupted and a truncated frame, a second vehicle and a second GCS from
 //     another socket: no crash, link_errors counts them, MANUAL_CONTROL keeps going to the
 //     fake only;
@@ -30,8 +30,11 @@ const pulseOf = (v) => Math.trunc(1500 + 0.4 * GAIN * v);
 function expectedPulses(u, v, w) {
   const yawP = 4.5, dz = 40, xmax = 113.14, ymax = 84.85;
   const thrustPulse = (f) => Math.round(1500 + 400 * Math.max(-GAIN, Math.min(GAIN, f)));
-  const x = thrustPulse((4.03 * u + 18.18 * u * Math.abs(u)) / xmax);
-  const y = thrustPulse(-(6.22 * v + 21.66 * v * Math.abs(v)) / ymax);
+  // Damping, and the turn's Coriolis terms at the commanded rate: -m_v v r in surge, +m_u u r
+  // in sway (m_u = 17, m_v = 24.2 kg); the 0.3 s velocity reference has settled by then, so its
+  // acceleration term m a is 0.
+  const x = thrustPulse((4.03 * u + 18.18 * u * Math.abs(u) - 24.2 * v * w) / xmax);
+  const y = thrustPulse(-(6.22 * v + 21.66 * v * Math.abs(v) + 17.0 * u * w) / ymax);
   const rateCwCdeg = (-w * 18000) / Math.PI;
   const d = Math.abs(rateCwCdeg) / ((4500 / (400 - dz)) * yawP);  // us beyond the dead zone
   const r = 1500 + Math.sign(rateCwCdeg) * Math.round(dz + d);
