@@ -35,6 +35,9 @@ SCENARIO = "s_curve"
 #   0.00838 m, e3 0.0449 rad), 9 runs of tools/demo.sh --scenario s_curve: 6 on the idle
 #   machine (load 0.6-1.7), 3 beside three busy loops (load 3.7-5.3):
 #     MC e2 1.090-1.108, MC e3 1.071-1.087, CC e2 1.100-1.207, CC e3 0.995-1.075
+#   and 3 runs after issue 13's half-size vision (lockstep CC e2 0.00831 m, e3 0.0451 rad; load
+#   3-5 beside two builds): MC e2 1.093-1.100, MC e3 1.071-1.087, CC e2 1.119-1.206, CC e3
+#   0.996-1.050 (inside the set above: the bands stay)
 # Live MC is about 10 % worse than lockstep (was 4 % with the ideal sensor). Likely cause
 # (not isolated): without velocity sensor the vehicle's unmeasured drift (accelerometer bias
 # and noise through the estimate) differs with the simulator's step (rates.step_hz live, 1 ms
