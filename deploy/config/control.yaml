@@ -18,6 +18,7 @@ law:
   drift_min_speed_m_s: 0.05  # [0, 1] m/s; d and w adapt only while |V| is at least this (not observable when hovering)
   drift_along_gain: 0.25  # [0, 1] 1; kappa: weight of the e3 rho term in the along-track part of the current estimate (1: full gradient)
   drift_hold_s: 10  # [0, 120] s; CC: the current compensation stays applied this long while the path is invalid or stale (a gap), then fades out
+  drift_resume_s: 3  # [0, 60] s; after the vehicle was lost (vehicle/state stale) and is back, d and w do not adapt for this long (the recovery is not the water's doing)
   curvature_feedforward: true  # true or false; add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)
   feedforward_fade_rad: 0.3  # [0.01, 0.7803981634] rad; the feedforward fades out over this last part of the e3 range of D; at most (pi/2 - e3_margin_rad)/2
   e3_margin_rad: 0.1  # [0.01, 1] rad; the law is evaluated with |e3| clamped to pi/2 - e3_margin_rad (domain D)

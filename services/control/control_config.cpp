@@ -48,6 +48,9 @@ void describe(config::Binder& b, Config& c) {
   b.num("law.drift_hold_s", p.drift_hold_s, 0.0, 120.0, "s",
         "CC: the current compensation stays applied this long while the path is invalid or stale (a gap), "
         "then fades out");
+  b.num("law.drift_resume_s", p.drift_resume_s, 0.0, 60.0, "s",
+        "after the vehicle was lost (vehicle/state stale) and is back, d and w do not adapt for this long "
+        "(the recovery is not the water's doing)");
   b.flag("law.curvature_feedforward", p.curvature_feedforward,
          "add the yaw rate that keeps e3 constant on a curve (without it the law chatters on arcs)");
   b.num(

@@ -116,6 +116,13 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
   const bool path_usable = path_fresh && in.path->valid;
   const bool vehicle_ok = in.vehicle && fresh(in.vehicle->stamp_ns, now_ns, p.vehicle_timeout_s);
   if (vehicle_ok && std::isfinite(in.vehicle->yaw_rad)) yaw_rad_ = in.vehicle->yaw_rad;
+  // issue 15: a vehicle lost and back (failsafe, cut tether) starts a recovery the
+  // estimates must not learn from (law.drift_resume_s).
+  if (!vehicle_ok && vehicle_seen_) since_vehicle_back_s_ = 0.0;
+  if (vehicle_ok) {
+    if (vehicle_seen_ && dt_s > 0.0) since_vehicle_back_s_ += dt_s;
+    vehicle_seen_ = true;
+  }
 
   AssistReason reason = AssistReason::kActive;
   if (mode_ == Mode::kMc) {
@@ -173,7 +180,7 @@ ControlOutputs ControlCore::step(const ControlInputs& in, std::int64_t now_ns) {
   } else {
     sigma_current_ = sigma_current_ - down < kSigmaSnap ? 0.0 : sigma_current_ - down;
   }
-  if (source_ == LawSource::kLive && wanted) {
+  if (source_ == LawSource::kLive && wanted && since_vehicle_back_s_ >= p.drift_resume_s) {
     drift_m_s_ = drift_update(drift_m_s_, law_in.e2_m, V, dt_s, p);
     current_m_s_ = current_update(current_m_s_, law_in, yaw_rad_, dt_s, p);
   }

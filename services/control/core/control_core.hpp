@@ -55,6 +55,8 @@ class ControlCore {
   geometry::Vec2 current_m_s_{};        // issue 15: water current estimate w, vehicle/state's frame, m/s
   double sigma_current_{0.0};           // linear phase of the compensation's weight, 0..1
   double current_hold_s_{0.0};          // time the compensation has been held without a live path, s
+  bool vehicle_seen_{false};            // vehicle/state was fresh at least once
+  double since_vehicle_back_s_{1e9};    // since vehicle/state came back after being lost, s
   double yaw_rad_{0.0};                 // latest heading from vehicle/state, rad
 
  public:

@@ -121,6 +121,11 @@ struct ControlParams {
   /// (a gap: the water does not change with the tape), then fades out. Default 10,
   /// range [0, 120], s.
   double drift_hold_s{10.0};
+  /// After the vehicle was lost (vehicle/state stale: a failsafe, a cut tether; the
+  /// vehicle coasts) and is back, d and w do not adapt for this long: the displacement the
+  /// path follower then recovers from is not the water's doing (adapted on, it was learned
+  /// as a current and held through the next gap). Default 3, range [0, 60], s.
+  double drift_resume_s{3.0};
 
   /// Mode after start. Default MC (the operator opts into the assistance).
   Mode initial_mode{Mode::kMc};

@@ -602,5 +602,52 @@ TEST(ControlCore, CurrentCompensationIsHeldThroughAGapThenFades) {
   EXPECT_EQ(o.command.v_xi_m_s, 0.2);
 }
 
+// issue 15: a vehicle lost (vehicle/state stale: a failsafe, a cut tether) comes back
+// displaced; the estimates must not learn that recovery as a current (it was held through
+// the next gap and doubled the error there, field_tether) for law.drift_resume_s.
+TEST(ControlCore, EstimatesDoNotLearnTheRecoveryAfterTheVehicleWasLost) {
+  ControlParams p;
+  p.initial_mode = Mode::kCc;
+  ControlCore core(p);
+  std::int64_t t = 0;
+  engage(core, t, 0.2, 0.0, path_at(0, 0.0, 0.0, 0.0));  // on the path: nothing to learn
+  const double d0 = core.drift_m_s();
+  const geometry::Vec2 w0 = core.current_m_s();
+  const std::int64_t lost_at = t;
+  // (The path stays on the tape until vehicle/state has gone stale: no learning before.)
+  auto step = [&](std::int64_t vehicle_t, double e2_m = 0.1) {
+    t += kCycleNs;
+    return core.step(inputs(op_at(t, 0.2, 0.0, ModeRequest::kNone), path_at(t, e2_m, 0.0, 0.0), vehicle_t),
+                     t);
+  };
+  ControlOutputs o;
+  for (int i = 0; i < 50; ++i) o = step(lost_at, 0.0);  // 1 s without vehicle/state
+  EXPECT_EQ(o.status.reason, AssistReason::kNoVehicle);
+  // Back, 0.1 m off the path: the assistance acts at once, the estimates wait 3 s.
+  for (int i = 0; i < 145; ++i) o = step(t + kCycleNs);  // 2.9 s
+  EXPECT_TRUE(o.status.assist_active);
+  EXPECT_EQ(core.drift_m_s(), d0);
+  EXPECT_EQ(core.current_m_s().x, w0.x);
+  EXPECT_EQ(core.current_m_s().y, w0.y);
+  for (int i = 0; i < 50; ++i) o = step(t + kCycleNs);  // 1 s more: now they adapt
+  EXPECT_LT(core.drift_m_s(), d0 - 0.005);
+  EXPECT_LT(core.current_m_s().y, w0.y - 0.005);
+
+  // Without a loss the same offset is learned at once (and drift_resume_s 0 never waits).
+  for (const double resume_s : {3.0, 0.0}) {
+    ControlParams q = p;
+    q.drift_resume_s = resume_s;
+    ControlCore fresh(q);
+    std::int64_t u = 0;
+    engage(fresh, u, 0.2, 0.0, path_at(0, 0.0, 0.0, 0.0));
+    const double before = fresh.drift_m_s();
+    for (int i = 0; i < 50; ++i) {
+      u += kCycleNs;
+      fresh.step(inputs(op_at(u, 0.2, 0.0, ModeRequest::kNone), path_at(u, 0.1, 0.0, 0.0), u), u);
+    }
+    EXPECT_LT(fresh.drift_m_s(), before - 0.005) << resume_s;
+  }
+}
+
 }  // namespace
 }  // namespace cohelm::control
