@@ -53,6 +53,15 @@ cv::Rect drawing_box(const cv::Mat& screen) {
 TEST(HapticConsoleFullscreen, TheDrawingFillsTheScreenWithItsAspectKept) {
   Xvfb x("1280x800x24");
   ASSERT_TRUE(x.proc) << "could not start Xvfb";
+  // The X server answers before the window manager starts (a CI run saw openbox fail to
+  // open a display whose socket existed but that did not answer yet).
+  bool answers = false;
+  for (int i = 0; i < 50 && !answers; ++i) {
+    answers =
+        run("xprop", {which("xprop"), "-root"}, std::chrono::seconds(5), {"DISPLAY=" + x.display}).first == 0;
+    if (!answers) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(answers) << "Xvfb " << x.display << " does not answer";
   Process wm("openbox", {which("openbox")}, {"DISPLAY=" + x.display});
   ASSERT_TRUE(wait_for_window_manager(x)) << "openbox did not come up (deploy/debian-packages.txt has it)";
 

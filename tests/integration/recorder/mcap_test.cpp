@@ -164,6 +164,9 @@ TEST(RecorderMcap, EveryTopicFieldForFieldByIndependentReaders) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     for (auto& [topic, p] : pubs) ASSERT_TRUE(p->matched()) << topic;
+    // The writers see the recorder's readers; the readers' side of discovery can lag behind
+    // on a loaded machine (a CI run lost one first sample of one topic: 11 of 12).
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     // 12 rounds at 10 Hz: a few chunks (flush every 0.5 s), every topic in most of them.
     for (int k = 0; k < 12; ++k) {
       for (auto& [topic, p] : pubs) {
