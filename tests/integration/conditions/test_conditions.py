@@ -93,7 +93,8 @@ class Conditions(unittest.TestCase):
         for g in grids:
             grid = cond.load_grid(g)
             cs = cond.conditions(grid)
-            self.assertEqual(len(cs), expected.get(g.name, len(cs)), g.name)
+            self.assertIn(g.name, expected, "a new shipped grid: state its condition count here")
+            self.assertEqual(len(cs), expected[g.name], g.name)
             for c in cs:
                 self.assertTrue(cond.find_scenario(str(c.get("scenario", "u_path"))).is_file(), (g.name, c))
 

@@ -91,7 +91,7 @@ double input_rate(ConsoleBus& bus, double window_s) {
 }  // namespace
 
 TEST(HapticLoopThread, RunsAloneOnItsCpuWithItsNiceAndSliceAndSpins) {
-  if (usable_cpus() < 2) GTEST_SKIP() << "needs two CPUs";
+  ASSERT_GE(usable_cpus(), 2) << "the placement needs two CPUs (this project's machines have 2)";
   auto console =
       start_console({"--hand", "none", "--set", "loop.rt_priority=0", "--set", "loop.nice=-10", "--set",
                      "loop.slice_us=200", "--set", "loop.cpu=1", "--set", "loop.spin_us=100"});
