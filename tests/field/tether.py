@@ -178,11 +178,17 @@ def services(scenario: str, rate_mbit: float | None, robot_probe: tuple[str, str
              surface_probe: tuple[str, str]) -> dict[str, tuple[str, list[str]]]:
     """The processes of a trial across the tether: name -> (side, argv). The probes get
     (topics, output file)."""
-    # a slow start on the shaped link, as a field deployment over a narrow tether would set it
+    # a slow start on the shaped link, as a field deployment over a narrow tether would set it.
+    # sim/truth at 25 Hz (the default is 100): it is the simulator's, a real vehicle has none, and
+    # at 100 Hz to the two surface readers (the simulated operator, the trial runner) it took
+    # about 200 small packets a second of the high band, which left the camera 4.8-5.9 Hz of
+    # valid observations at 1 Mbit/s (8.8-9.6 Hz at 25 Hz). The operator model samples what it
+    # sees at the video rate anyway; the baseline runs at the same rate.
     start_kbit_s = min(20000, int(500 * rate_mbit)) if rate_mbit else 20000
     return {
         "vehicle_io": ("robot", [f"{BIN}/vehicle_io", "--set", f"sim.scenario={scenario}",
-                                 "--set", f"video.start_kbit_s={start_kbit_s}"]),
+                                 "--set", f"video.start_kbit_s={start_kbit_s}",
+                                 "--set", "rates.truth_hz=25"]),
         "probe_robot": ("robot", [f"{BIN}/tether_probe", "--topics", robot_probe[0], "--out", robot_probe[1]]),
         "vision": ("surface", [f"{BIN}/vision"]),
         "control": ("surface", [f"{BIN}/control"]),
