@@ -150,7 +150,7 @@
   file: services/trial/trial_node.cpp
   original: "if (hc_cfg.stick_map != cc.stick_map)"
   replacement: "if (hc_cfg.stick_map.phi_max_rad != cc.stick_map.phi_max_rad)"
-  targets: it_service_config trial recorder control vehicle_io vision haptic_console
+  targets: it_service_config trial recorder control vehicle_io vision haptic_console camera_source
   tests: "^it_service_config$"
 
 # --- the same mutations against one test alone (gtest_filter), to show that the headline
