@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "services/vehicle_io/core/video/video_budget.hpp"
 
@@ -170,6 +171,32 @@ TEST(VideoBudget, ACutLinkIsNoCongestion) {
   EXPECT_GE(r.budget.current().fps, 10.0);
 }
 
+// After a cut the link first carries what queued up while it was down (reliable samples,
+// discovery): the frames of that half second are lost to it, not to the stream's rate.
+TEST(VideoBudget, TheLinksResyncAfterACutIsNoCongestion) {
+  auto after_cut = [](double resync_s, double report_after_s) {
+    video::BudgetParams p = Sender::with_prior();
+    p.resync_s = resync_s;
+    Sender r(p);
+    r.drive({3000.0}, 30.0);
+    const double before = r.budget.budget_kbit_s();
+    r.t_s += 3.0;  // the cut: no report
+    // the first report after it (a baseline), then one with 5 of 20 frames delivered
+    r.budget.on_feedback(r.t_s, {r.seq, r.seq, 1, 14000, 0.5});
+    for (uint32_t i = 1; i <= 20; ++i) r.budget.on_sent(r.t_s + 0.02 * i, r.seq + i, 14000, r.budget.level());
+    r.seq += 20;
+    r.t_s += report_after_s;
+    r.budget.on_feedback(r.t_s, {r.seq - 4, r.seq, 5, 5 * 14000, 0.5});
+    return std::pair{before, r.budget.budget_kbit_s()};
+  };
+  const auto [before, within] = after_cut(1.0, 0.5);
+  EXPECT_DOUBLE_EQ(within, before) << "a report within resync_s of the first after the cut is no verdict";
+  const auto [before2, after] = after_cut(1.0, 1.1);
+  EXPECT_LT(after, 0.6 * before2) << "after resync_s the same loss backs off (severe: squared)";
+  const auto [before3, none] = after_cut(0.0, 0.5);
+  EXPECT_LT(none, 0.6 * before3) << "resync_s 0: judged at once";
+}
+
 TEST(VideoBudget, WithoutReportsTheBudgetHolds) {
   Sender r;
   r.drive({100.0}, 10.0, /*report=*/false);
@@ -264,6 +291,9 @@ TEST(VideoBudget, BadParametersNameTheField) {
   p = {};
   p.decrease_factor = 1.0;
   rejects(p, "decrease_factor");
+  p = {};
+  p.resync_s = -1.0;
+  rejects(p, "resync_s");
   p = {};
   p.ladder = {{0.0, 50}};
   rejects(p, "ladder");

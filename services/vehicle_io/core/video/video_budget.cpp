@@ -79,6 +79,7 @@ void validate(const BudgetParams& p) {
   require(p.decrease_factor > 0.0 && p.decrease_factor < 1.0, "decrease_factor", "must be in (0, 1)");
   require(p.increase_kbit_s_per_s >= 0.0, "increase_kbit_s_per_s", "must be >= 0");
   require(p.feedback_timeout_s > 0.0, "feedback_timeout_s", "must be > 0");
+  require(p.resync_s >= 0.0 && std::isfinite(p.resync_s), "resync_s", "must be >= 0");
   require(p.probe_interval_s >= 0.0, "probe_interval_s", "must be >= 0");
   require(p.size_mean_weight > 0.0 && p.size_mean_weight <= 1.0, "size_mean_weight", "must be in (0, 1]");
   require(p.initial_frame_bytes >= 0.0, "initial_frame_bytes", "must be >= 0");
@@ -150,8 +151,13 @@ bool VideoBudget::on_feedback(double t_s, const Feedback& fb) {
   uint32_t published = 0;
   // The first report, and the first after a silence longer than feedback_timeout_s (the link
   // was cut, the receiver restarted): what it covers says nothing about the link's capacity
-  // (frames sent into a cut link, or before discovery), so it only sets a new baseline.
-  const bool first = last_feedback_s_ < 0.0 || t_s - last_feedback_s_ > p_.feedback_timeout_s;
+  // (frames sent into a cut link, or before discovery), so it only sets a new baseline; so do
+  // the reports of the resync_s after a silence.
+  const bool silence = last_feedback_s_ >= 0.0 && t_s - last_feedback_s_ > p_.feedback_timeout_s;
+  if (silence) resync_until_s_ = t_s + p_.resync_s;
+  // After a silence, the link's re-sync (reliable backlogs, discovery) loses frames for a while:
+  // the reports of that while move the baseline too.
+  const bool first = last_feedback_s_ < 0.0 || silence || t_s < resync_until_s_;
   if (first) {
     have_last_seq_ = false;
     acc_published_ = acc_received_ = 0;

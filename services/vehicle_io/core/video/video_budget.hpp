@@ -8,7 +8,10 @@
 // 20 frames (one lost frame in a short window is not a full link), or at once when more than
 // half of at least 4 were lost; the first report, and the first after a silence longer than
 // feedback_timeout_s (a cut link, a restarted receiver), only set a baseline: the frames they
-// cover predate discovery or went into a dead link, which says nothing of its capacity. d <
+// cover predate discovery or went into a dead link, which says nothing of its capacity; after a
+// silence the reports of the next resync_s also only move the baseline (a link that comes back
+// first delivers what queued on its far side: the reports written during the cut, reliable
+// backlogs, discovery). d <
 // loss_threshold_frac: the link could not carry the stream's rate R (the current level's estimate), so B =
 // min(B, R) * decrease_factor (squared when under half the frames arrive), at most once a second (the frames
 // already queued still report loss), and for probe_interval_s growth stops at 95 % of R (the stream probes
@@ -51,10 +54,11 @@ struct BudgetParams {
   double decrease_factor{0.7};          ///< multiplicative back-off, 1
   double increase_kbit_s_per_s{300.0};  ///< additive growth while delivery is clean, kbit/s per s
   double feedback_timeout_s{2.0};       ///< no report for this long: hold, s
-  double probe_interval_s{20.0};        ///< after a back-off, growth stays below the failed rate this long, s
-  double size_mean_weight{0.2};         ///< weight of a new frame in a level's mean size, 1
-  double initial_frame_bytes{0.0};      ///< guess of a quality-85 frame before any is sent (0: none), bytes
-  std::vector<Level> ladder{};          ///< best first; empty: default_ladder(30)
+  double resync_s{1.0};  ///< after a silence, reports this long after the first one are no verdict, s
+  double probe_interval_s{20.0};    ///< after a back-off, growth stays below the failed rate this long, s
+  double size_mean_weight{0.2};     ///< weight of a new frame in a level's mean size, 1
+  double initial_frame_bytes{0.0};  ///< guess of a quality-85 frame before any is sent (0: none), bytes
+  std::vector<Level> ladder{};      ///< best first; empty: default_ladder(30)
 };
 
 /// Frame rate steps down to 15 Hz first, then quality to 55, then rate to 10 Hz and quality to
@@ -107,6 +111,7 @@ class VideoBudget {
   double delivered_{1.0};
   double last_feedback_s_{-1.0};
   double hold_until_s_{-1.0};     // no second back-off before this
+  double resync_until_s_{-1.0};   // after a silence, no verdict before this
   double ceiling_kbit_s_{0.0};    // growth stops here ...
   double ceiling_until_s_{-1.0};  // ... until this time
   uint32_t last_seq_{0};          // last_seq of the previous report
