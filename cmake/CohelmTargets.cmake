@@ -42,6 +42,13 @@ function(cohelm_test name)
   add_test(NAME ${name} COMMAND ${name})
   set(env "COHELM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;COHELM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   if(A_DOMAIN)
+    # one domain per test (the benchmarks under tests/bench use 190-198): a second test on the
+    # same domain would cross-talk with the first under `ctest -j`
+    get_property(used GLOBAL PROPERTY COHELM_TEST_DOMAINS)
+    if("${A_DOMAIN}" IN_LIST used)
+      message(FATAL_ERROR "cohelm_test(${name}): DDS domain ${A_DOMAIN} is already another test's")
+    endif()
+    set_property(GLOBAL APPEND PROPERTY COHELM_TEST_DOMAINS "${A_DOMAIN}")
     list(APPEND env "COHELM_DOMAIN=${A_DOMAIN}"
       "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
   endif()

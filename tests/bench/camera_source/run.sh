@@ -4,13 +4,13 @@
 # the sender (as % of one core, utime + stime from /proc/PID/stat over the measurement),
 # the frame rate on camera/image, and the decoder lag camera_source logs at the end (last
 # packet of a frame relayed -> decoded frame out).
-#   tests/bench/camera_source/run.sh [SECONDS]   (default 20; env BIN, COHELM_DOMAIN default 98)
+#   tests/bench/camera_source/run.sh [SECONDS]   (default 20; env BIN, COHELM_DOMAIN default 198)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../../.." && pwd)"
 BIN="${BIN:-$repo/build/bin}"
 seconds="${1:-20}"
-export COHELM_DOMAIN="${COHELM_DOMAIN:-98}"
+export COHELM_DOMAIN="${COHELM_DOMAIN:-198}"
 export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$repo/deploy/cyclonedds/loopback.xml}"
 export COHELM_SOURCE_DIR="$repo"
 port=25390

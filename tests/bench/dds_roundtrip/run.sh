@@ -7,7 +7,7 @@ ROOT="$(cd "$(dirname "$0")/../../.." && pwd)"
 BUILD="${1:-$ROOT/build}"
 N="${2:-10000}"
 export CYCLONEDDS_URI="file://$ROOT/deploy/cyclonedds/loopback.xml"
-export COHELM_DOMAIN="${COHELM_DOMAIN:-90}"
+export COHELM_DOMAIN="${COHELM_DOMAIN:-190}"
 pids=()
 cleanup() { for p in "${pids[@]:-}"; do kill "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT

@@ -18,7 +18,7 @@ ROOT="$(cd "$(dirname "$0")/../../.." && pwd)"
 BIN="${1:-$ROOT/build/bin}"
 SECS="${2:-10}"
 export CYCLONEDDS_URI="file://$ROOT/deploy/cyclonedds/loopback.xml"
-export COHELM_DOMAIN="${COHELM_DOMAIN:-91}"
+export COHELM_DOMAIN="${COHELM_DOMAIN:-191}"
 export COHELM_SOURCE_DIR="$ROOT"
 [ -x "$BIN/haptic_console" ] || { echo "no haptic_console in $BIN" >&2; exit 1; }
 LOGS="$(mktemp -d)"

@@ -14,7 +14,7 @@ BIN="$BUILD/bin"
 SECS="${2:-20}"
 PY=/usr/bin/python3
 export CYCLONEDDS_URI="file://$ROOT/deploy/cyclonedds/loopback.xml"
-export COHELM_DOMAIN="${COHELM_DOMAIN:-92}"
+export COHELM_DOMAIN="${COHELM_DOMAIN:-192}"
 export COHELM_SOURCE_DIR="$ROOT"
 # shellcheck source=../ddsperf.sh
 . "$ROOT/tests/bench/ddsperf.sh"

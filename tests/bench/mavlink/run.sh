@@ -2,13 +2,13 @@
 # vehicle_io --backend mavlink against bench_mavlink (a minimal vehicle + a 50 Hz command
 # writer): MANUAL_CONTROL rate and jitter, command -> MANUAL_CONTROL latency, and the CPU
 # time vehicle_io used over the measurement, as % of one core (from /proc/PID/stat).
-#   tests/bench/mavlink/run.sh [SECONDS]   (default 30; env BIN, COHELM_DOMAIN default 97)
+#   tests/bench/mavlink/run.sh [SECONDS]   (default 30; env BIN, COHELM_DOMAIN default 197)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../../.." && pwd)"
 BIN="${BIN:-$repo/build/bin}"
 seconds="${1:-30}"
-export COHELM_DOMAIN="${COHELM_DOMAIN:-97}"
+export COHELM_DOMAIN="${COHELM_DOMAIN:-197}"
 export CYCLONEDDS_URI="${CYCLONEDDS_URI:-file://$repo/deploy/cyclonedds/loopback.xml}"
 port=24797
 "$BIN/vehicle_io" --backend mavlink --set mavlink.host=127.0.0.1 --set mavlink.port=$port \

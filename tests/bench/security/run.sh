@@ -20,7 +20,7 @@ ROUNDS="${3:-3}"
 SECONDS_CPU="${4:-20}"
 BIN="$BUILD/bin"
 export CYCLONEDDS_URI="file://$ROOT/deploy/cyclonedds/loopback.xml"
-export COHELM_DOMAIN="${COHELM_DOMAIN:-96}"
+export COHELM_DOMAIN="${COHELM_DOMAIN:-196}"
 unset COHELM_SECURITY_DIR COHELM_SECURITY_ROLE
 TMP="$(mktemp -d /tmp/cohelm-bench-security-XXXXXX)"
 pids=()
