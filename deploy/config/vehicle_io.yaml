@@ -101,7 +101,7 @@ video:
   decrease_factor: 0.7  # [0.1, 0.95] 1; multiplicative back-off of the budget
   increase_kbit_s_per_s: 300  # [0, 100000] kbit/s per s; growth of the budget while delivery is clean
   feedback_timeout_s: 2  # [0.1, 60] s; no camera/feedback for this long: the budget holds (no growth)
-  resync_s: 1  # [0, 30] s; after such a silence, the reports of this long after the first are no verdict (the link's re-sync loses frames)
+  resync_s: 1  # [0, 30] s; after such a silence, the reports of this long after the first are no verdict either (those written during a cut arrive queued when the link returns)
   probe_interval_s: 20  # [0, 600] s; after a back-off the budget grows only to 95 % of the rate that failed, for this long
 dds:
   command_deadline_s: 0.1  # [0.005, 10] s; deadline of the command profile: a reader reports deadline missed when no sample came within it

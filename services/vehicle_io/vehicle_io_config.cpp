@@ -279,8 +279,8 @@ void describe(config::Binder& b, Config& c) {
   b.num("video.feedback_timeout_s", vb.feedback_timeout_s, 0.1, 60.0, "s",
         "no camera/feedback for this long: the budget holds (no growth)");
   b.num("video.resync_s", vb.resync_s, 0.0, 30.0, "s",
-        "after such a silence, the reports of this long after the first are no verdict (the link's re-sync "
-        "loses frames)");
+        "after such a silence, the reports of this long after the first are no verdict either (those "
+        "written during a cut arrive queued when the link returns)");
   b.num("video.probe_interval_s", vb.probe_interval_s, 0.0, 600.0, "s",
         "after a back-off the budget grows only to 95 % of the rate that failed, for this long");
 

@@ -142,11 +142,11 @@ Profile probe(const ProbeSetup& s, const Frame& f, double a, std::vector<double>
     return tape_colour_at(*s.image, *s.table, *s.colour, geometry::project_body(*s.cam, c + m * f.n, s.h_m));
   };
   const auto edge = [&](int j0) {
+    if (s.image == nullptr) return crossing(j0);
     double x_out = pos(j0);
     double x_in = pos(j0 + 1);
     const bool rising = vals[static_cast<std::size_t>(j0 + 1)] >= 0.5;  // tape after the edge
     if (!rising) std::swap(x_out, x_in);
-    if (s.image == nullptr) return crossing(j0);
     // The mask's edge may sit a sample or two off the colour's (the opening, whole pixels).
     const double out_dir = x_out < x_in ? -s.step_m : s.step_m;
     int widen = 0;

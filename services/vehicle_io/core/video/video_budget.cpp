@@ -152,11 +152,10 @@ bool VideoBudget::on_feedback(double t_s, const Feedback& fb) {
   // The first report, and the first after a silence longer than feedback_timeout_s (the link
   // was cut, the receiver restarted): what it covers says nothing about the link's capacity
   // (frames sent into a cut link, or before discovery), so it only sets a new baseline; so do
-  // the reports of the resync_s after a silence.
+  // the reports of the resync_s after a silence (those written during a cut arrive queued when
+  // the link returns, and cover the dead link).
   const bool silence = last_feedback_s_ >= 0.0 && t_s - last_feedback_s_ > p_.feedback_timeout_s;
   if (silence) resync_until_s_ = t_s + p_.resync_s;
-  // After a silence, the link's re-sync (reliable backlogs, discovery) loses frames for a while:
-  // the reports of that while move the baseline too.
   const bool first = last_feedback_s_ < 0.0 || silence || t_s < resync_until_s_;
   if (first) {
     have_last_seq_ = false;
