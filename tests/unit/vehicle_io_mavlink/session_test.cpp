@@ -226,6 +226,27 @@ TEST(GcsSession, OnConnectRequestsStreamsSetsModeAndArmsOneCommandAtATime) {
   EXPECT_TRUE(r.commands().empty());
 }
 
+// The heartbeats before the vehicle was heard went nowhere (udpin): the vehicle hears one
+// at once on connecting, ahead of the arming, not up to a period later.
+TEST(GcsSession, AHeartbeatGoesOutOnConnectingAheadOfTheCommands) {
+  Link r;
+  r.s.set_arm_wanted(true);
+  r.tick(0.0);
+  r.recv(vehicle_heartbeat(2, false), 0.3);
+  r.out.clear();
+  r.tick(0.31);
+  ASSERT_FALSE(r.out.empty());
+  EXPECT_TRUE(std::holds_alternative<mav::Heartbeat>(r.out.front())) << "the heartbeat first";
+  EXPECT_EQ(r.count<mav::Heartbeat>(), 1);
+  EXPECT_EQ(r.commands().size(), 1u);
+  // Then paced from there: the next one a period later, not at the old phase (t = 1).
+  r.out.clear();
+  for (int i = 32; i <= 130; ++i) r.tick(i * 0.01);
+  EXPECT_EQ(r.count<mav::Heartbeat>(), 0);
+  r.tick(1.315);
+  EXPECT_EQ(r.count<mav::Heartbeat>(), 1);
+}
+
 TEST(GcsSession, UnacknowledgedCommandIsRetriedWithConfirmationThenGivenUp) {
   mav::GcsParams p;
   p.attitude_hz = 0;

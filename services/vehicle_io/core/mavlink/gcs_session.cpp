@@ -57,6 +57,11 @@ void GcsSession::enqueue(std::uint16_t command, std::array<float, 7> param) {
 
 void GcsSession::on_connect() {
   queue_.clear();
+  // A heartbeat on the next tick, ahead of the commands: the ones sent before the vehicle was
+  // heard went nowhere (udpin learns its address from its first packet), and an autopilot that
+  // last heard a previous GCS session more than its FS_GCS timeout minus the heartbeat period
+  // ago would otherwise disarm right after the arming (seen: 0.9 s after it).
+  next_heartbeat_s_ = -1.0;
   for (const auto& [id, hz] :
        {std::pair{Attitude::kId, p_.attitude_hz}, std::pair{ScaledPressure2::kId, p_.pressure_hz},
         std::pair{SysStatus::kId, p_.sys_status_hz}}) {
