@@ -91,7 +91,7 @@ async function main() {
     const gcsBeats = fake.of(HEARTBEAT).filter((p) => p.header.sysid === 255);
     check(gcsBeats.length >= 2 && gcsBeats.every((p) => p.fields.type === 6 && p.fields.autopilot === 8), `GCS heartbeats from sysid 255, type 6 (${gcsBeats.length})`);
     const hbRate = rateOf(gcsBeats);
-    check(hbRate.hz > 0.8 && hbRate.hz < 1.25, `heartbeat rate ${hbRate.hz.toFixed(2)} Hz`);
+    check(hbRate.hz > 0.8 && hbRate.hz < 1.25, `heartbeat rate ${hbRate.hz.toFixed(2)} Hz (gaps ${gcsBeats.slice(1).map((p, i) => (p.t - gcsBeats[i].t).toFixed(3)).join(" ")} s)`);
     check([30, 137, 1].every((id) => state.intervals.some((i) => i.msgid === id && i.us > 0)), `SET_MESSAGE_INTERVAL for 30, 137, 1 (${JSON.stringify(state.intervals)})`);
     const modeCmds = fake.of(COMMAND_LONG).filter((p) => p.fields.command === 176);
     check(modeCmds.length >= 2 && modeCmds[1].fields.confirmation === 1 && modeCmds[1].fields.param2 === 2, `DO_SET_MODE 2 retried with confirmation 1 (${modeCmds.map((p) => p.fields.confirmation)})`);

@@ -247,6 +247,33 @@ TEST(GcsSession, AHeartbeatGoesOutOnConnectingAheadOfTheCommands) {
   EXPECT_EQ(r.count<mav::Heartbeat>(), 1);
 }
 
+// One already went out after the vehicle's first frame (it learned the address from an
+// ATTITUDE ahead of the heartbeat): no second one back to back, the period is kept (seen: two
+// 10 ms apart, which a rate check over three seconds read as 1.33 Hz).
+TEST(GcsSession, NoSecondHeartbeatOnConnectingWhenOneReachedTheVehicle) {
+  Link r;
+  r.tick(0.0);
+  mav::Attitude att;
+  r.recv(att, 1.0);  // received in the step whose tick sends the heartbeat: before it
+  r.out.clear();
+  r.tick(1.0);
+  EXPECT_EQ(r.count<mav::Heartbeat>(), 1) << "the scheduled one, after the vehicle was heard";
+  r.recv(vehicle_heartbeat(2, false), 1.01);
+  r.out.clear();
+  for (int i = 102; i <= 199; ++i) r.tick(i * 0.01);
+  EXPECT_EQ(r.count<mav::Heartbeat>(), 0);
+  r.tick(2.0);
+  EXPECT_EQ(r.count<mav::Heartbeat>(), 1);
+  // After a link loss the vehicle may answer from elsewhere: the rule starts over.
+  r.out.clear();
+  for (int i = 201; i <= 600; ++i) r.tick(i * 0.01);  // link lost at 4.01 s (3 s timeout)
+  ASSERT_TRUE(r.has_event(mav::SessionEvent::Kind::kLinkLost));
+  r.recv(vehicle_heartbeat(2, false), 6.005);
+  r.out.clear();
+  r.tick(6.01);
+  EXPECT_EQ(r.count<mav::Heartbeat>(), 1) << "the last one (6.0) went out before the vehicle was heard";
+}
+
 TEST(GcsSession, UnacknowledgedCommandIsRetriedWithConfirmationThenGivenUp) {
   mav::GcsParams p;
   p.attitude_hz = 0;

@@ -57,11 +57,13 @@ void GcsSession::enqueue(std::uint16_t command, std::array<float, 7> param) {
 
 void GcsSession::on_connect() {
   queue_.clear();
-  // A heartbeat on the next tick, ahead of the commands: the ones sent before the vehicle was
-  // heard went nowhere (udpin learns its address from its first packet), and an autopilot that
-  // last heard a previous GCS session more than its FS_GCS timeout minus the heartbeat period
-  // ago would otherwise disarm right after the arming (seen: 0.9 s after it).
-  next_heartbeat_s_ = -1.0;
+  // A heartbeat on the next tick, ahead of the commands, unless one already went out after the
+  // vehicle's first frame (then it reached the vehicle's address). The ones sent before the
+  // vehicle was heard went nowhere (udpin learns its address from its first packet), and an
+  // autopilot that last heard a previous GCS session more than its FS_GCS timeout minus the
+  // heartbeat period ago would otherwise disarm right after the arming (seen: 0.9 s after it).
+  // Two back to back would only skew the vehicle's view of our rate.
+  if (!beat_since_heard_) next_heartbeat_s_ = -1.0;
   for (const auto& [id, hz] :
        {std::pair{Attitude::kId, p_.attitude_hz}, std::pair{ScaledPressure2::kId, p_.pressure_hz},
         std::pair{SysStatus::kId, p_.sys_status_hz}}) {
@@ -81,6 +83,7 @@ void GcsSession::on_connect() {
 }
 
 void GcsSession::on_frame(const Frame& f, double now_s, std::vector<SessionEvent>& events) {
+  if (f.sysid == p_.target_system) heard_ = true;
   if (f.sysid != p_.target_system) {
     ++foreign_;
     if (f.sysid != p_.self.sysid || f.msgid != Heartbeat::kId)
@@ -149,7 +152,8 @@ void GcsSession::on_frame(const Frame& f, double now_s, std::vector<SessionEvent
 
 void GcsSession::tick(double now_s, std::vector<Outgoing>& out, std::vector<SessionEvent>& events) {
   if (link_up_ && now_s - v_.heartbeat_s > p_.link_timeout_s) {
-    link_up_ = false;  // the next heartbeat reconnects (intervals, mode, arming again)
+    link_up_ = false;                    // the next heartbeat reconnects (intervals, mode, arming again)
+    heard_ = beat_since_heard_ = false;  // the vehicle may come back from another address
     events.push_back({SessionEvent::Kind::kLinkLost, 0});
   }
   if (next_heartbeat_s_ < 0.0 || now_s >= next_heartbeat_s_) {
@@ -158,6 +162,7 @@ void GcsSession::tick(double now_s, std::vector<Outgoing>& out, std::vector<Sess
     hb.autopilot = kMavAutopilotInvalid;
     hb.system_status = kMavStateActive;
     out.emplace_back(hb);
+    beat_since_heard_ = heard_;
     const double period = 1.0 / p_.heartbeat_hz;
     next_heartbeat_s_ = next_heartbeat_s_ < 0.0 || now_s - next_heartbeat_s_ > period
                             ? now_s + period

@@ -130,6 +130,9 @@ class GcsSession {
   bool disarm_on_connect_{false};  // the pilot's last request was DISARM
   ManualControl sticks_{};
   double next_heartbeat_s_{-1.0};
+  // A frame from the vehicle since start or the last link loss; a heartbeat emitted after it.
+  bool heard_{false};
+  bool beat_since_heard_{false};
   double next_manual_s_{-1.0};
   std::deque<Pending> queue_;
   std::uint64_t foreign_{0};
