@@ -29,6 +29,29 @@ function(cohelm_executable name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endfunction()
 
+# cohelm_claim_domain(owner id out_var [env_name]): claims DDS domain `id` for the test `owner`
+# and sets out_var to "<env_name>=<id>" (env_name COHELM_DOMAIN unless given) for its
+# ENVIRONMENT. Configuring fails when another test claimed it: two tests on one domain
+# cross-talk under `ctest -j`. The benchmarks under tests/bench use 190-198. Tests registered
+# with add_test (Python, node) claim theirs here too, and a test's scripts take every domain
+# they use from the environment so set, never from a literal of their own.
+function(cohelm_claim_domain owner id out_var)
+  get_property(used GLOBAL PROPERTY COHELM_TEST_DOMAINS)
+  get_property(owners GLOBAL PROPERTY COHELM_TEST_DOMAIN_OWNERS)
+  list(FIND used "${id}" at)
+  if(NOT at EQUAL -1)
+    list(GET owners ${at} other)
+    message(FATAL_ERROR "${owner}: DDS domain ${id} is already ${other}'s")
+  endif()
+  set_property(GLOBAL APPEND PROPERTY COHELM_TEST_DOMAINS "${id}")
+  set_property(GLOBAL APPEND PROPERTY COHELM_TEST_DOMAIN_OWNERS "${owner}")
+  set(name COHELM_DOMAIN)
+  if(ARGC GREATER 3)
+    set(name "${ARGV3}")
+  endif()
+  set(${out_var} "${name}=${id}" PARENT_SCOPE)
+endfunction()
+
 # cohelm_test(name SOURCES ... LIBS ... [DOMAIN id] [TIMEOUT s] [LABELS ...]):
 # a GoogleTest binary registered with CTest. Integration tests pass a DDS domain id
 # unique across the suite so that `ctest -j` runs them side by side.
@@ -42,15 +65,8 @@ function(cohelm_test name)
   add_test(NAME ${name} COMMAND ${name})
   set(env "COHELM_BIN_DIR=${PROJECT_BINARY_DIR}/bin;COHELM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   if(A_DOMAIN)
-    # one domain per test (the benchmarks under tests/bench use 190-198): a second test on the
-    # same domain would cross-talk with the first under `ctest -j`
-    get_property(used GLOBAL PROPERTY COHELM_TEST_DOMAINS)
-    if("${A_DOMAIN}" IN_LIST used)
-      message(FATAL_ERROR "cohelm_test(${name}): DDS domain ${A_DOMAIN} is already another test's")
-    endif()
-    set_property(GLOBAL APPEND PROPERTY COHELM_TEST_DOMAINS "${A_DOMAIN}")
-    list(APPEND env "COHELM_DOMAIN=${A_DOMAIN}"
-      "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+    cohelm_claim_domain(${name} ${A_DOMAIN} dom)
+    list(APPEND env "${dom}" "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
   endif()
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 300)

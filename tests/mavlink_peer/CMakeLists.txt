@@ -24,8 +24,9 @@ set_tests_properties(mavlink_golden_node PROPERTIES FIXTURES_REQUIRED mavlink_pe
 if(TARGET vehicle_io)
   add_test(NAME it_vehicle_io_mavlink_fake_ardusub
     COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/fake_ardusub.js ${PROJECT_BINARY_DIR}/bin 24770)
+  cohelm_claim_domain(it_vehicle_io_mavlink_fake_ardusub 77 dom)
   set_tests_properties(it_vehicle_io_mavlink_fake_ardusub PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 180
-    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;COHELM_DOMAIN=77;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;${dom};CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 endif()
 
 # The ArduSub stand-in against a node-mavlink GCS client, and vehicle_io flying it.
@@ -36,11 +37,13 @@ if(TARGET ardusub_sim AND TARGET vehicle_io)
     ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules")
   add_test(NAME it_vehicle_io_mavlink_standin
     COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/standin_vehicle_io.js ${PROJECT_BINARY_DIR}/bin 24780)
+  cohelm_claim_domain(it_vehicle_io_mavlink_standin 78 dom)
   set_tests_properties(it_vehicle_io_mavlink_standin PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 180
-    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;COHELM_DOMAIN=78;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;${dom};CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
   # The pilot's arm / disarm through the MAVLink backend (issue 20): console -> vehicle_io -> stand-in.
   add_test(NAME it_vehicle_io_mavlink_arm
     COMMAND ${COHELM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/standin_arm.js ${PROJECT_BINARY_DIR}/bin 24781)
+  cohelm_claim_domain(it_vehicle_io_mavlink_arm 79 dom)
   set_tests_properties(it_vehicle_io_mavlink_arm PROPERTIES FIXTURES_REQUIRED mavlink_peer TIMEOUT 120
-    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;COHELM_DOMAIN=79;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
+    ENVIRONMENT "NODE_PATH=${COHELM_NPM_DIR}/node_modules;${dom};CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 endif()

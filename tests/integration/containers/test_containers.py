@@ -48,6 +48,14 @@ def prerequisites():
         raise unittest.SkipTest("needs root (rootful podman with host networking)")
 
 
+def domain() -> str:
+    """The DDS domain CMake claimed for this test (cohelm_claim_domain): one per test, checked."""
+    d = os.environ.get("COHELM_DOMAIN")
+    if not d:
+        raise RuntimeError("COHELM_DOMAIN is unset: run these through ctest (it_containers_*), which sets it")
+    return d
+
+
 def env(**extra):
     e = {k: v for k, v in os.environ.items() if not k.startswith(("COMPOSE_", "DOCKER_HOST"))}
     e.update(CONTAINERS_CONF=CONF, CYCLONEDDS_URI=f"file://{ROOT}/deploy/cyclonedds/loopback.xml",
@@ -131,7 +139,7 @@ class Demo(unittest.TestCase):
         t0 = time.monotonic()
         cls.rc, cls.out = sh([str(ROOT / "tools" / "demo.sh"), "--containers", "--scenario", "s_curve", "--modes", "CC",
                               "--out", str(cls.run_dir)], timeout=600, cwd=ROOT,
-                             env=env(COHELM_DOMAIN="80", COHELM_PROJECT=cls.PROJECT, MPLBACKEND="Agg",
+                             env=env(COHELM_DOMAIN=domain(), COHELM_PROJECT=cls.PROJECT, MPLBACKEND="Agg",
                                      COHELM_BUILD_DIR=str(BIN.parent)))
         cls.seconds = time.monotonic() - t0
         print(cls.out[-3000:], f"\ncontainerised demo (one CC trial): {cls.seconds:.0f} s", flush=True)
@@ -184,7 +192,7 @@ class Interrupt(unittest.TestCase):
         demo = subprocess.Popen([str(ROOT / "tools" / "demo.sh"), "--containers", "--scenario", "s_curve", "--modes",
                                  "CC", "--out", tmp.name], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 text=True, start_new_session=True,
-                                env=env(COHELM_DOMAIN="82", COHELM_PROJECT=self.PROJECT, MPLBACKEND="Agg"))
+                                env=env(COHELM_DOMAIN=domain(), COHELM_PROJECT=self.PROJECT, MPLBACKEND="Agg"))
         self.addCleanup(lambda: demo.poll() is None and demo.kill())
         lines = []
         reader = threading.Thread(target=lambda: lines.extend(iter(demo.stdout.readline, "")), daemon=True)
@@ -211,7 +219,7 @@ class Restart(unittest.TestCase):
 
     def compose(self, *args, timeout=180):
         return sh([TOOL, "compose", *args], timeout=timeout, cwd=ROOT,
-                  env=env(COHELM_DOMAIN="81", COHELM_PROJECT=self.PROJECT, COMPOSE_PROFILES="robot,surface",
+                  env=env(COHELM_DOMAIN=domain(), COHELM_PROJECT=self.PROJECT, COMPOSE_PROFILES="robot,surface",
                           COHELM_IMAGE=self.tag, COHELM_VEHICLE_IO_ARGS="--set sim.scenario=s_curve"))
 
     def container(self, service):
@@ -254,7 +262,7 @@ class Restart(unittest.TestCase):
         self.addCleanup(shutil.rmtree, tmp, True)
         trial = subprocess.Popen([str(BIN / "trial"), "live", "--modes", "CC", "--scenario", "s_curve", "--out", tmp],
                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                 env=env(COHELM_DOMAIN="81", COHELM_SOURCE_DIR=str(ROOT)))
+                                 env=env(COHELM_DOMAIN=domain(), COHELM_SOURCE_DIR=str(ROOT)))
         self.addCleanup(lambda: trial.poll() is None and trial.kill())
         lines = []
         reader = threading.Thread(target=lambda: lines.extend(iter(trial.stdout.readline, "")), daemon=True)

@@ -1,13 +1,14 @@
 // What an eavesdropper on the link sees: tcpdump captures loopback traffic on this test's
 // DDS ports while vehicle_io is commanded by a cohelm-topic publisher, once plain (domain
-// 94: topic names, type names and the commanded value are in the capture, which shows the
-// check can see them) and once secured (domain 93: none of them are, though the commands
-// were applied).
+// $COHELM_PLAIN_DOMAIN, 94: topic names, type names and the commanded value are in the
+// capture, which shows the check can see them) and once secured ($COHELM_DOMAIN, 93: none of
+// them are, though the commands were applied). CMake claims both for this test.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "tests/integration/security/sec_util.hpp"
@@ -77,6 +78,12 @@ std::size_t outside_grants(const std::string& bytes, const std::string& topic) {
   return count(bytes, topic) - count(bytes, "<topic>" + topic + "</topic>");
 }
 
+// A domain id from the environment CMake sets (cohelm_claim_domain); -1 when unset.
+int domain_from_env(const char* name) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::atoi(v) : -1;
+}
+
 const char* const kTopics[] = {"control/command", "vehicle/state", "camera/image", "sim/truth"};
 
 }  // namespace
@@ -84,9 +91,13 @@ const char* const kTopics[] = {"control/command", "vehicle/state", "camera/image
 TEST(SecurityCapture, NoTopicNamesOrPayloadInClearWhenSecured) {
   const Material& m = material();
   ASSERT_EQ(access("/usr/bin/tcpdump", X_OK), 0) << "tcpdump is missing (Debian package tcpdump)";
-  const Capture plain = capture_run(94, {}, {}, m.root + "/plain.pcap");
-  const Capture secured =
-      capture_run(93, as_role(m.good, "vehicle_io"), as_role(m.good, "control"), m.root + "/secured.pcap");
+  const int plain_domain = domain_from_env("COHELM_PLAIN_DOMAIN");
+  const int secured_domain = domain_from_env("COHELM_DOMAIN");
+  ASSERT_GE(plain_domain, 0) << "COHELM_PLAIN_DOMAIN is unset: run this through ctest, which sets it";
+  ASSERT_GE(secured_domain, 0) << "COHELM_DOMAIN is unset: run this through ctest, which sets it";
+  const Capture plain = capture_run(plain_domain, {}, {}, m.root + "/plain.pcap");
+  const Capture secured = capture_run(secured_domain, as_role(m.good, "vehicle_io"),
+                                      as_role(m.good, "control"), m.root + "/secured.pcap");
   std::printf("captured: plain %zu packets %zu bytes, secured %zu packets %zu bytes\n", plain.packets,
               plain.bytes.size(), secured.packets, secured.bytes.size());
   ASSERT_GT(plain.packets, 200u);

@@ -129,7 +129,8 @@ class TetherConfigs(unittest.TestCase):
 
     def start(self, xml: str, iface: str) -> tuple[bool, str]:
         env = dict(os.environ, CYCLONEDDS_URI=f"file://{ROOT}/deploy/cyclonedds/{xml}", COHELM_TETHER_IF=iface,
-                   SURFACE_IP="127.0.0.1", VEHICLE_IP="127.0.0.1", COHELM_DOMAIN="66")
+                   SURFACE_IP="127.0.0.1", VEHICLE_IP="127.0.0.1",
+                   COHELM_DOMAIN=os.environ["COHELM_TETHER_TEST_DOMAIN"])
         exe = os.path.join(os.environ["COHELM_BUILD_DIR"], "bin", "control")
         p = subprocess.Popen([exe], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         lines, ready = [], False
