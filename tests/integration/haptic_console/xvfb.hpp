@@ -52,7 +52,21 @@ inline std::string x_lock(int n) {
   return b;
 }
 
-// An X server on a free display number of its own.
+// The pid in X display n's lock file (the server that holds it), -1 when there is none.
+inline long x_lock_pid(int n) {
+  std::FILE* f = std::fopen(x_lock(n).c_str(), "r");
+  if (f == nullptr) return -1;
+  long pid = -1;
+  if (std::fscanf(f, "%ld", &pid) != 1) pid = -1;
+  std::fclose(f);
+  return pid;
+}
+
+// An X server on a free display number of its own. -noreset: by default the server resets
+// when its last client disconnects, and a client that connects meanwhile is dropped
+// (XOpenDisplay fails; xorg/xserver issue 1102): a CI run saw openbox fail to open the
+// display while the test polled it with xprop. The lock file's pid makes the display ours:
+// two tests that pick the same free number at once do not both believe they own it.
 struct Xvfb {
   std::unique_ptr<Process> proc;
   std::string display;
@@ -62,10 +76,11 @@ struct Xvfb {
       char d[16];
       std::snprintf(d, sizeof d, ":%d", n);
       auto p = std::make_unique<Process>(
-          "Xvfb", std::vector<std::string>{which("Xvfb"), d, "-screen", "0", screen, "-nolisten", "tcp"});
+          "Xvfb",
+          std::vector<std::string>{which("Xvfb"), d, "-screen", "0", screen, "-nolisten", "tcp", "-noreset"});
       for (int i = 0; i < 100 && p->running() && !path_exists(x_socket(n)); ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      if (p->running() && path_exists(x_socket(n))) {
+      if (p->running() && path_exists(x_socket(n)) && x_lock_pid(n) == static_cast<long>(p->pid())) {
         proc = std::move(p);
         display = d;
       }
