@@ -132,11 +132,18 @@ bool Process::running() { return pid_ > 0 && !reap(false); }
 
 std::optional<int> Process::wait_exit(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (reap(false)) return status_;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  bool ended = false;
+  while (!ended && std::chrono::steady_clock::now() < deadline) {
+    ended = reap(false);
+    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  return reap(false) ? status_ : std::nullopt;
+  if (!ended && !reap(false)) return std::nullopt;
+  // Its last lines may still be in the pipe or in reader_loop (a test read an empty output()
+  // right after an exit whose line had been echoed): wait for the end of the pipe, bounded,
+  // since a child it left behind may hold the pipe open.
+  std::unique_lock<std::mutex> lk(m_);
+  cv_.wait_for(lk, std::chrono::seconds(2), [this] { return eof_; });
+  return status_;
 }
 
 int Process::stop(std::chrono::milliseconds grace) {

@@ -43,7 +43,8 @@ class Process {
   void signal(int sig);
   /// SIGTERM, wait up to grace, then SIGKILL. Returns the exit status (128+N for signal N).
   int stop(std::chrono::milliseconds grace = std::chrono::seconds(3));
-  /// Waits for the process to end by itself; nullopt on timeout.
+  /// Waits for the process to end by itself; nullopt on timeout. Once it ended, output()
+  /// has all it printed (waits up to 2 s more for its pipe to close).
   std::optional<int> wait_exit(std::chrono::milliseconds timeout);
   bool running();
   pid_t pid() const { return pid_; }
