@@ -132,12 +132,10 @@ bool Process::running() { return pid_ > 0 && !reap(false); }
 
 std::optional<int> Process::wait_exit(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  bool ended = false;
-  while (!ended && std::chrono::steady_clock::now() < deadline) {
-    ended = reap(false);
-    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  while (!reap(false)) {
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  if (!ended && !reap(false)) return std::nullopt;
   // Its last lines may still be in the pipe or in reader_loop (a test read an empty output()
   // right after an exit whose line had been echoed): wait for the end of the pipe, bounded,
   // since a child it left behind may hold the pipe open.

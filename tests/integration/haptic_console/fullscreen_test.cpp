@@ -53,9 +53,9 @@ cv::Rect drawing_box(const cv::Mat& screen) {
 TEST(HapticConsoleFullscreen, TheDrawingFillsTheScreenWithItsAspectKept) {
   Xvfb x("1280x800x24");
   ASSERT_TRUE(x.proc) << "could not start Xvfb";
-  // The X server answers before the window manager starts. (Two CI runs saw openbox fail to
-  // open the display; the cause was the server's reset after this poll's last client left,
-  // which Xvfb's -noreset now rules out, see xvfb.hpp.)
+  // The X server answers before the window manager starts. (A CI run and a local run of the
+  // suite saw openbox fail to open the display; the cause was the server's reset after this
+  // poll's last client left, which Xvfb's -noreset now rules out, see xvfb.hpp.)
   bool answers = false;
   for (int i = 0; i < 50 && !answers; ++i) {
     answers =

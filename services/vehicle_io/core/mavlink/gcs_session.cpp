@@ -83,13 +83,13 @@ void GcsSession::on_connect() {
 }
 
 void GcsSession::on_frame(const Frame& f, double now_s, std::vector<SessionEvent>& events) {
-  if (f.sysid == p_.target_system) heard_ = true;
   if (f.sysid != p_.target_system) {
     ++foreign_;
     if (f.sysid != p_.self.sysid || f.msgid != Heartbeat::kId)
       events.push_back({SessionEvent::Kind::kForeignSystem, f.msgid, 0, f.sysid});
     return;
   }
+  heard_ = true;                                // any of its components: udpin answers where it came from
   if (f.compid != p_.target_component) return;  // camera manager, mavlink2rest, ...: not the autopilot
   switch (f.msgid) {
     case Heartbeat::kId: {
